@@ -1,0 +1,37 @@
+# drogue_add_module(NAME SRCS a.cc b.cc DEPS drogue_x ...)
+# One static library per module, `drogue_NAME`, linked downward only.
+function(drogue_add_module name)
+  cmake_parse_arguments(ARG "" "" "SRCS;DEPS" ${ARGN})
+  add_library(drogue_${name} STATIC ${ARG_SRCS})
+  target_include_directories(drogue_${name} PUBLIC ${PROJECT_SOURCE_DIR}/src)
+  target_link_libraries(drogue_${name} PUBLIC ${ARG_DEPS})
+  drogue_set_warnings(drogue_${name})
+endfunction()
+
+# drogue_add_test(MODULE NAME SRCS a_test.cc DEPS drogue_x ...)
+# A GoogleTest executable registered with ctest as `MODULE/NAME`.
+function(drogue_add_test module name)
+  if(NOT DROGUE_BUILD_TESTS)
+    return()
+  endif()
+  cmake_parse_arguments(ARG "" "" "SRCS;DEPS" ${ARGN})
+  set(target test_${module}_${name})
+  add_executable(${target} ${ARG_SRCS})
+  target_link_libraries(${target} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${target} PRIVATE
+    DROGUE_DATA_DIR="${DROGUE_DATA_DIR}"
+    DROGUE_OPENCV_SAMPLES_DIR="${DROGUE_OPENCV_SAMPLES_DIR}")
+  drogue_set_warnings(${target})
+  add_test(NAME ${module}/${name} COMMAND ${target})
+endfunction()
+
+function(drogue_set_warnings target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic)
+  if(DROGUE_WERROR)
+    target_compile_options(${target} PRIVATE -Werror)
+  endif()
+  if(DROGUE_SANITIZE)
+    target_compile_options(${target} PRIVATE -fsanitize=address,undefined -fno-omit-frame-pointer)
+    target_link_options(${target} PRIVATE -fsanitize=address,undefined)
+  endif()
+endfunction()

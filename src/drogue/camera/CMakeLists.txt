@@ -1,0 +1,2 @@
+drogue_add_module(camera SRCS stereo_rig.cc calibration_io.cc DEPS drogue_util ${OpenCV_LIBS})
+drogue_add_test(camera stereo_rig SRCS stereo_rig_test.cc DEPS drogue_camera)

@@ -1,0 +1,24 @@
+// Reading and writing the canonical calibration file.
+//
+// Canonical format: OpenCV FileStorage YAML with keys image_width, image_height (ints),
+// K1, D1, K2, D2, R, T (matrices; D 1x5 or 5x1 k1 k2 p1 p2 k3, T 3x1 in mm), with the
+// convention X_right = R * X_left + T of stereo_rig.h.
+#pragma once
+
+#include <string>
+
+#include "drogue/camera/stereo_rig.h"
+
+namespace drogue {
+
+// Reads and checks a canonical calibration file. Throws InputError naming the file and the
+// problem (unreadable, missing key, wrong matrix size, non-finite value, bad rig).
+StereoRig ReadStereoRig(const std::string& path);
+
+// Writes the canonical file. Throws InputError if the file cannot be written.
+void WriteStereoRig(const StereoRig& rig, const std::string& path);
+
+// Throws InputError naming `what` unless `image_size` is the rig's image size.
+void CheckImageSize(const StereoRig& rig, cv::Size image_size, const std::string& what);
+
+}  // namespace drogue

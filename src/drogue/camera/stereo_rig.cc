@@ -1,0 +1,85 @@
+#include "drogue/camera/stereo_rig.h"
+
+#include <cmath>
+#include <string>
+
+#include <opencv2/calib3d.hpp>
+
+#include "drogue/util/error.h"
+
+namespace drogue {
+namespace {
+
+template <typename M>
+void CheckFinite(const M& m, const std::string& name) {
+  for (int i = 0; i < M::rows * M::cols; ++i) {
+    CheckInput(std::isfinite(m.val[i]), "calibration: " + name + " has a non-finite value");
+  }
+}
+
+void CheckCameraMatrix(const cv::Matx33d& K, const std::string& name) {
+  CheckFinite(K, name);
+  CheckInput(K(0, 0) > 0 && K(1, 1) > 0, "calibration: " + name + " has a non-positive focal length");
+  CheckInput(K(1, 0) == 0 && K(2, 0) == 0 && K(2, 1) == 0 && K(2, 2) == 1,
+             "calibration: " + name + " is not an upper-triangular camera matrix with K(2,2) = 1");
+}
+
+}  // namespace
+
+void StereoRig::Check() const {
+  CheckInput(image_size.width > 0 && image_size.height > 0,
+             "calibration: image_width and image_height must be positive");
+  CheckCameraMatrix(K1, "K1");
+  CheckCameraMatrix(K2, "K2");
+  CheckFinite(D1, "D1");
+  CheckFinite(D2, "D2");
+  CheckFinite(R, "R");
+  CheckFinite(T_mm, "T");
+  const cv::Matx33d should_be_identity = R.t() * R;
+  CheckInput(cv::norm(should_be_identity - cv::Matx33d::eye()) < 1e-6 && cv::determinant(R) > 0,
+             "calibration: R is not a rotation matrix");
+  CheckInput(BaselineMm() > 0, "calibration: T is zero (no baseline)");
+}
+
+double StereoRig::RotationAngleDeg() const {
+  cv::Vec3d rvec;
+  cv::Rodrigues(R, rvec);
+  return cv::norm(rvec) * 180.0 / CV_PI;
+}
+
+cv::Vec3d StereoRig::RightCenterInLeftMm() const { return -(R.t() * T_mm); }
+
+std::vector<cv::Point2d> ProjectToLeft(const StereoRig& rig,
+                                       const std::vector<cv::Point3d>& points_in_left_mm) {
+  std::vector<cv::Point2d> pixels;
+  if (points_in_left_mm.empty()) return pixels;
+  cv::projectPoints(points_in_left_mm, cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0), rig.K1, rig.D1,
+                    pixels);
+  return pixels;
+}
+
+std::vector<cv::Point2d> ProjectToRight(const StereoRig& rig,
+                                        const std::vector<cv::Point3d>& points_in_left_mm) {
+  std::vector<cv::Point2d> pixels;
+  if (points_in_left_mm.empty()) return pixels;
+  cv::Vec3d rvec;
+  cv::Rodrigues(rig.R, rvec);
+  cv::projectPoints(points_in_left_mm, rvec, rig.T_mm, rig.K2, rig.D2, pixels);
+  return pixels;
+}
+
+StereoRig PaperRig() {
+  StereoRig rig;
+  rig.image_size = cv::Size(1936, 1456);
+  const double cx = (rig.image_size.width - 1) / 2.0;
+  const double cy = (rig.image_size.height - 1) / 2.0;
+  rig.K1 = cv::Matx33d(2788.27261, 0, cx, 0, 2788.50299, cy, 0, 0, 1);
+  rig.K2 = cv::Matx33d(2806.12065, 0, cx, 0, 2805.90578, cy, 0, 0, 1);
+  rig.D1 = cv::Vec<double, 5>(-0.05, 0.02, 0, 0, 0);
+  rig.D2 = cv::Vec<double, 5>(-0.05, 0.02, 0, 0, 0);
+  cv::Rodrigues(cv::Vec3d(-0.00459, -0.00033, 0.00418), rig.R);
+  rig.T_mm = cv::Vec3d(-234.21569, 0.56396, 2.83945);
+  return rig;
+}
+
+}  // namespace drogue

@@ -1,0 +1,68 @@
+#include "drogue/dataset/groundtruth.h"
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include "drogue/util/error.h"
+
+namespace drogue {
+namespace {
+constexpr const char* kHeader = "frame,u,v,X,Y,Z,ax,ay,az";
+}  // namespace
+
+void WriteGroundTruth(const std::vector<GroundTruthRow>& rows, const std::string& path) {
+  std::FILE* file = std::fopen(path.c_str(), "w");
+  CheckInput(file != nullptr, path + ": cannot write ground truth");
+  std::fprintf(file, "%s\n", kHeader);
+  for (const GroundTruthRow& r : rows) {
+    std::fprintf(file, "%d,%.6f,%.6f,%.6f,%.6f,%.6f,%.9f,%.9f,%.9f\n", r.frame, r.center_px.x,
+                 r.center_px.y, r.center_in_left_mm.x, r.center_in_left_mm.y,
+                 r.center_in_left_mm.z, r.axis_in_left[0], r.axis_in_left[1], r.axis_in_left[2]);
+  }
+  const bool ok = std::fclose(file) == 0;
+  CheckInput(ok, path + ": cannot write ground truth");
+}
+
+std::vector<GroundTruthRow> ReadGroundTruth(const std::string& path) {
+  std::ifstream in(path);
+  CheckInput(in.good(), path + ": cannot open ground truth");
+  std::string line;
+  CheckInput(std::getline(in, line) && line.substr(0, line.find_last_not_of("\r") + 1) == kHeader,
+             path + ": line 1: header must be " + std::string(kHeader));
+  std::vector<GroundTruthRow> rows;
+  int line_number = 1;
+  while (std::getline(in, line)) {
+    ++line_number;
+    if (line.empty() || line == "\r") continue;
+    const std::string where = path + ": line " + std::to_string(line_number) + ": ";
+    std::vector<double> values;
+    std::stringstream fields(line);
+    std::string field;
+    while (std::getline(fields, field, ',')) {
+      std::size_t used = 0;
+      double value = 0;
+      try {
+        value = std::stod(field, &used);
+      } catch (const std::exception&) {
+        throw InputError(where + "'" + field + "' is not a number");
+      }
+      CheckInput(std::isfinite(value), where + "non-finite value");
+      values.push_back(value);
+    }
+    CheckInput(values.size() == 9, where + "expected 9 fields, found " +
+                                       std::to_string(values.size()));
+    CheckInput(values[0] >= 0 && values[0] == std::floor(values[0]),
+               where + "frame must be a non-negative integer");
+    GroundTruthRow r;
+    r.frame = static_cast<int>(values[0]);
+    r.center_px = {values[1], values[2]};
+    r.center_in_left_mm = {values[3], values[4], values[5]};
+    r.axis_in_left = {values[6], values[7], values[8]};
+    rows.push_back(r);
+  }
+  return rows;
+}
+
+}  // namespace drogue

@@ -1,0 +1,7 @@
+add_executable(drogue
+  main.cc
+)
+target_link_libraries(drogue PRIVATE
+  drogue_util drogue_camera drogue_dataset
+  CLI11::CLI11 nlohmann_json::nlohmann_json)
+drogue_set_warnings(drogue)

@@ -1,0 +1,1 @@
+drogue_add_module(util SRCS progress.cc DEPS)

@@ -1,0 +1,33 @@
+// A progress line on stderr for long work (rendering, sequences, training).
+//
+// On a terminal it redraws one line with a bar; otherwise it prints a plain line at most
+// every 10% so that logs stay short. Prints nothing when `total` is 0.
+#pragma once
+
+#include <cstdio>
+#include <string>
+
+#include "drogue/util/timer.h"
+
+namespace drogue {
+
+class Progress {
+ public:
+  Progress(std::string label, int total, std::FILE* stream = stderr);
+  ~Progress();
+  // Reports that `done` of `total` items are finished.
+  void Update(int done);
+  // Finishes the line (called by the destructor if not before).
+  void Finish();
+
+ private:
+  std::string label_;
+  int total_;
+  std::FILE* stream_;
+  bool is_terminal_;
+  int last_decile_ = -1;
+  bool finished_ = false;
+  Timer timer_;
+};
+
+}  // namespace drogue
