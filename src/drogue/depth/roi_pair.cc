@@ -1,0 +1,74 @@
+#include "drogue/depth/roi_pair.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "drogue/util/error.h"
+
+namespace drogue {
+
+void RoiPairOptions::Check() const {
+  CheckInput(min_depth_mm > 0, "roi: min_depth_mm must be positive");
+  CheckInput(max_depth_mm > min_depth_mm, "roi: max_depth_mm must exceed min_depth_mm");
+  CheckInput(margin_px >= 0, "roi: margin_px must be non-negative");
+  CheckInput(min_size_px >= 4, "roi: min_size_px must be at least 4");
+}
+
+RoiPair MakeRoiPair(const RoiPairOptions& options, const StereoRig& rig,
+                    const Rectification& rect, const cv::Mat& left_raw, const cv::Mat& right_raw,
+                    const cv::Rect2d& box_raw_px) {
+  options.Check();
+  RoiPair roi;
+  if (box_raw_px.width < options.min_size_px || box_raw_px.height < options.min_size_px) {
+    roi.message = "box smaller than " + std::to_string(options.min_size_px) + " px";
+    return roi;
+  }
+  // The rectified image of the box's outline (its sides sampled every few pixels: under
+  // distortion the sides are curves).
+  std::vector<cv::Point2d> outline;
+  constexpr int kSamplesPerSide = 16;
+  for (int i = 0; i <= kSamplesPerSide; ++i) {
+    const double t = static_cast<double>(i) / kSamplesPerSide;
+    const double x = box_raw_px.x + t * box_raw_px.width;
+    const double y = box_raw_px.y + t * box_raw_px.height;
+    outline.insert(outline.end(), {{x, box_raw_px.y},
+                                   {x, box_raw_px.y + box_raw_px.height},
+                                   {box_raw_px.x, y},
+                                   {box_raw_px.x + box_raw_px.width, y}});
+  }
+  const auto outline_rect = RawToRectified(rig, rect, Camera::kLeft, outline);
+  double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
+  for (const cv::Point2d& p : outline_rect) {
+    x0 = std::min(x0, p.x);
+    y0 = std::min(y0, p.y);
+    x1 = std::max(x1, p.x);
+    y1 = std::max(y1, p.y);
+  }
+  const int m = options.margin_px;
+  roi.left_roi_rect_px = cv::Rect(cv::Point(static_cast<int>(std::floor(x0)) - m,
+                                            static_cast<int>(std::floor(y0)) - m),
+                                  cv::Point(static_cast<int>(std::ceil(x1)) + m + 1,
+                                            static_cast<int>(std::ceil(y1)) + m + 1));
+  roi.min_disparity_px = rect.DisparityAtDepth(options.max_depth_mm);
+  roi.max_disparity_px = rect.DisparityAtDepth(options.min_depth_mm);
+  const cv::Rect image(cv::Point(0, 0), rig.image_size);
+  // Right columns: x_right = x_left - d for every d of the depth range, clipped to the image
+  // (a drogue nearer than the image allows cannot be there anyway).
+  const cv::Rect right_wanted(
+      cv::Point(roi.left_roi_rect_px.x - static_cast<int>(std::ceil(roi.max_disparity_px)),
+                roi.left_roi_rect_px.y),
+      cv::Point(roi.left_roi_rect_px.br().x - static_cast<int>(std::floor(roi.min_disparity_px)),
+                roi.left_roi_rect_px.br().y));
+  roi.right_roi_rect_px = right_wanted & image;
+  if (roi.right_roi_rect_px.width < roi.left_roi_rect_px.width ||
+      roi.right_roi_rect_px.height < roi.left_roi_rect_px.height / 2) {
+    roi.message = "the drogue's right-image region is outside the right image";
+    return roi;
+  }
+  roi.left = RemapRectifiedRoi(left_raw, rig, rect, Camera::kLeft, roi.left_roi_rect_px);
+  roi.right = RemapRectifiedRoi(right_raw, rig, rect, Camera::kRight, roi.right_roi_rect_px);
+  roi.success = true;
+  return roi;
+}
+
+}  // namespace drogue
