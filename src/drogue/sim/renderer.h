@@ -1,0 +1,107 @@
+// The ray-cast stereo renderer of the simulator and the ground truth of what it renders.
+//
+// Per camera and pixel, the ray is the inverse of the lens model (cv::undistortPoints of the
+// pixel center; cached per rig), so the images agree exactly with cv::projectPoints, which
+// gives the ground truth. The ray is intersected analytically, in double precision, with
+// the drogue (drogue_model.h) and the background plane; the nearest hit gives the radiance:
+// Lambertian shading of the drogue's albedo under a directional light plus ambient (the same
+// for both cameras, so left and right agree), or the background photo. Inside the drogue's
+// bounding box (+ margin) each pixel is the mean of supersampling^2 rays on a regular
+// subpixel grid (anti-aliasing), each through its own undistorted subpixel position.
+//
+// Background: a plane perpendicular to the left optical axis at distance_mm, textured with
+// a photograph mapped in mm (so both cameras see the same plane), mirrored-tiled to cover
+// every view. If the photo is absent, a seeded procedural texture replaces it (and the
+// Background's message says so).
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "drogue/camera/stereo_rig.h"
+#include "drogue/dataset/groundtruth.h"
+#include "drogue/sim/drogue_model.h"
+
+namespace drogue {
+
+struct BackgroundOptions {
+  // A file name in OpenCvSamplesDir() (e.g. "building.jpg") or a path; "" = procedural.
+  std::string image = "building.jpg";
+  double distance_mm = 6000;         // plane distance along the left optical axis, mm
+  double mm_per_texel = 4;           // size of one photo pixel on the plane, mm
+  cv::Vec2d offset_mm = {0, 0};      // plane (x, y) of the photo's upper-left corner, mm
+  double brightness = 0.8;           // photo gray level scale, factor
+  std::uint64_t seed = 1;            // seed of the procedural texture
+
+  // Throws InputError naming the field: non-positive distance, scale or brightness.
+  void Check() const;
+};
+
+struct Background {
+  cv::Mat texture;                   // CV_32FC1, gray levels (already scaled by brightness)
+  double distance_mm = 6000;
+  double mm_per_texel = 4;
+  cv::Vec2d offset_mm = {0, 0};
+  std::string message;               // which texture was used, or why the fallback
+};
+
+// Loads the photo (gray) or makes the procedural texture. Throws InputError only for bad
+// options; a missing photo falls back to the procedural texture.
+Background MakeBackground(const BackgroundOptions& options);
+
+// The directory of OpenCV's sample images (Debian package opencv-doc).
+std::string OpenCvSamplesDir();
+
+// Candidate background photos (file names in OpenCvSamplesDir(); some may be absent).
+const std::vector<std::string>& BackgroundImageCandidates();
+
+struct Lighting {
+  cv::Vec3d direction_to_light_in_left = {-0.3, -0.5, -1.0};  // towards the light, any length
+  double directional = 0.75;         // directional light intensity, factor of albedo
+  double ambient = 0.35;             // ambient light intensity, factor of albedo
+
+  // Throws InputError naming the field: zero direction, negative intensities.
+  void Check() const;
+};
+
+struct RenderOptions {
+  int supersampling = 4;             // rays per pixel side inside the drogue's box (1 = off)
+  double box_margin_px = 4;          // margin of the supersampled box around the drogue, px
+
+  // Throws InputError naming the field: supersampling < 1 or > 16, negative margin.
+  void Check() const;
+};
+
+struct StereoFrame {
+  cv::Mat left, right;               // CV_8UC1, rig.image_size (noise-free: rounded radiance)
+  cv::Mat left_radiance, right_radiance;  // CV_32FC1 noise-free radiance, gray levels
+  // The ground truth (frame = 0: the caller numbers it); none without a drogue.
+  std::optional<GroundTruthRow> ground_truth;
+  cv::Rect2d box_left_px;            // box of the projected outline, raw left image; empty
+  cv::Rect2d box_right_px;           // without a drogue; same in the raw right image
+  bool inside_images = false;        // the whole outline projects inside both images
+};
+
+// Renders the stereo pair of the drogue at `pose` (no drogue if nullopt) in front of
+// `background` under `lighting`, and computes the ground truth: center_px = the coupling
+// center through ProjectToLeft (cv::projectPoints with K1, D1), center_in_left_mm,
+// axis_in_left. Images are noise-free; ApplySensor (sensor.h) makes camera images of the
+// radiance. Per-pixel rays are cached for the last rig used (thread-safe).
+StereoFrame RenderStereo(const RenderOptions& options, const StereoRig& rig,
+                         const DrogueModel& model, const std::optional<DroguePose>& pose,
+                         const Background& background, const Lighting& lighting = {});
+
+// The boxes of the projected outline (OutlinePointsInLeftMm) in the raw left and right
+// images, and whether both lie inside the images with `margin_px` to spare.
+struct DrogueBoxes {
+  cv::Rect2d left_px, right_px;
+  bool inside_images = false;
+};
+DrogueBoxes ProjectDrogueBoxes(const StereoRig& rig, const DrogueModel& model,
+                               const DroguePose& pose, double margin_px = 2);
+
+}  // namespace drogue
