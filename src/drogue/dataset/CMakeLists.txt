@@ -1,1 +1,3 @@
-drogue_add_module(dataset SRCS groundtruth.cc DEPS drogue_camera drogue_util ${OpenCV_LIBS})
+drogue_add_module(dataset SRCS groundtruth.cc results.cc
+  DEPS drogue_camera drogue_util ${OpenCV_LIBS} nlohmann_json::nlohmann_json)
+drogue_add_test(dataset results SRCS results_test.cc DEPS drogue_dataset)

@@ -1,0 +1,191 @@
+#include "drogue/dataset/results.h"
+
+#include <cmath>
+#include <fstream>
+#include <limits>
+
+#include <nlohmann/json.hpp>
+
+#include "drogue/util/error.h"
+
+namespace drogue {
+namespace {
+
+// ordered_json keeps timing_ms in pipeline order.
+using Json = nlohmann::ordered_json;
+
+constexpr double kAxisNormTolerance = 1e-6;
+
+bool AllFinite(std::initializer_list<double> values) {
+  for (double v : values) {
+    if (!std::isfinite(v)) return false;
+  }
+  return true;
+}
+
+// The rules shared by the writer and the reader (see ToJsonLine in the header).
+void CheckFrameResult(const FrameResult& r) {
+  CheckInput(r.frame >= 0, "frame " + std::to_string(r.frame) + ": frame must be >= 0");
+  const std::string where = "frame " + std::to_string(r.frame) + ": ";
+  if (r.ok) {
+    CheckInput(r.center_px.has_value(), where + "status ok without center_px");
+  } else {
+    CheckInput(!r.center_px && !r.center_in_left_mm && !r.axis_in_left,
+               where + "a lost frame must carry no center_px, center_mm or axis");
+  }
+  if (r.center_px) {
+    CheckInput(AllFinite({r.center_px->x, r.center_px->y}), where + "non-finite center_px");
+  }
+  if (r.center_in_left_mm) {
+    const cv::Point3d& p = *r.center_in_left_mm;
+    CheckInput(AllFinite({p.x, p.y, p.z}), where + "non-finite center_mm");
+  }
+  if (r.axis_in_left) {
+    const cv::Vec3d& a = *r.axis_in_left;
+    CheckInput(AllFinite({a[0], a[1], a[2]}), where + "non-finite axis");
+    CheckInput(std::abs(cv::norm(a) - 1) <= kAxisNormTolerance, where + "axis is not unit");
+  }
+  if (r.box_px) {
+    const cv::Rect2d& b = *r.box_px;
+    CheckInput(AllFinite({b.x, b.y, b.width, b.height}), where + "non-finite box");
+    CheckInput(b.width >= 0 && b.height >= 0, where + "negative box size");
+  }
+  CheckInput(std::isfinite(r.confidence) && r.confidence >= 0 && r.confidence <= 1,
+             where + "confidence must be in [0,1]");
+  if (r.sigma_px) {
+    CheckInput(std::isfinite(*r.sigma_px) && *r.sigma_px >= 0,
+               where + "sigma_px must be finite and >= 0");
+  }
+  for (const auto& [stage, ms] : r.timing_ms) {
+    CheckInput(std::isfinite(ms) && ms >= 0,
+               where + "timing_ms." + stage + " must be finite and >= 0");
+  }
+}
+
+const Json& Require(const Json& j, const char* key) {
+  CheckInput(j.contains(key), std::string("missing \"") + key + "\"");
+  return j.at(key);
+}
+
+double Number(const Json& value, const std::string& key) {
+  CheckInput(value.is_number(), "\"" + key + "\" must be a number");
+  return value.get<double>();
+}
+
+std::string String(const Json& value, const char* key) {
+  CheckInput(value.is_string(), std::string("\"") + key + "\" must be a string");
+  return value.get<std::string>();
+}
+
+// The optional array `key` of `size` numbers, or empty if absent.
+std::vector<double> OptionalArray(const Json& j, const char* key, std::size_t size) {
+  if (!j.contains(key)) return {};
+  const Json& a = j.at(key);
+  CheckInput(a.is_array() && a.size() == size, std::string("\"") + key + "\" must be an array of " +
+                                                    std::to_string(size) + " numbers");
+  std::vector<double> values;
+  for (const Json& v : a) values.push_back(Number(v, key));
+  return values;
+}
+
+}  // namespace
+
+std::string ToJsonLine(const FrameResult& r) {
+  CheckFrameResult(r);
+  Json j;
+  j["frame"] = r.frame;
+  j["status"] = r.ok ? "ok" : "lost";
+  if (r.center_px) j["center_px"] = {r.center_px->x, r.center_px->y};
+  if (r.center_in_left_mm) {
+    const cv::Point3d& p = *r.center_in_left_mm;
+    j["center_mm"] = {p.x, p.y, p.z};
+  }
+  if (r.axis_in_left) {
+    const cv::Vec3d& a = *r.axis_in_left;
+    j["axis"] = {a[0], a[1], a[2]};
+  }
+  if (r.box_px) {
+    const cv::Rect2d& b = *r.box_px;
+    j["box"] = {b.x, b.y, b.width, b.height};
+  }
+  j["confidence"] = r.confidence;
+  if (r.sigma_px) j["sigma_px"] = *r.sigma_px;
+  j["method"] = r.method;
+  j["timing_ms"] = Json::object();
+  for (const auto& [stage, ms] : r.timing_ms) j["timing_ms"][stage] = ms;
+  if (!r.message.empty()) j["message"] = r.message;
+  return j.dump(-1, ' ', false, Json::error_handler_t::replace);
+}
+
+FrameResult ParseJsonLine(const std::string& line) {
+  Json j;
+  try {
+    j = Json::parse(line);
+  } catch (const Json::parse_error& e) {
+    throw InputError(std::string("not JSON: ") + e.what());
+  }
+  CheckInput(j.is_object(), "not a JSON object");
+  FrameResult r;
+  const Json& frame = Require(j, "frame");
+  CheckInput(frame.is_number_integer() && frame.get<long long>() >= 0 &&
+                 frame.get<long long>() <= std::numeric_limits<int>::max(),
+             "\"frame\" must be a non-negative integer");
+  r.frame = frame.get<int>();
+  const std::string status = String(Require(j, "status"), "status");
+  CheckInput(status == "ok" || status == "lost",
+             "\"status\" must be \"ok\" or \"lost\", not \"" + status + "\"");
+  r.ok = status == "ok";
+  if (auto v = OptionalArray(j, "center_px", 2); !v.empty()) r.center_px = cv::Point2d(v[0], v[1]);
+  if (auto v = OptionalArray(j, "center_mm", 3); !v.empty()) {
+    r.center_in_left_mm = cv::Point3d(v[0], v[1], v[2]);
+  }
+  if (auto v = OptionalArray(j, "axis", 3); !v.empty()) r.axis_in_left = cv::Vec3d(v[0], v[1], v[2]);
+  if (auto v = OptionalArray(j, "box", 4); !v.empty()) r.box_px = cv::Rect2d(v[0], v[1], v[2], v[3]);
+  r.confidence = Number(Require(j, "confidence"), "confidence");
+  if (j.contains("sigma_px")) r.sigma_px = Number(j.at("sigma_px"), "sigma_px");
+  r.method = String(Require(j, "method"), "method");
+  const Json& timing = Require(j, "timing_ms");
+  CheckInput(timing.is_object(), "\"timing_ms\" must be an object");
+  for (const auto& [stage, ms] : timing.items()) {
+    r.timing_ms.emplace_back(stage, Number(ms, "timing_ms." + stage));
+  }
+  if (j.contains("message")) r.message = String(j.at("message"), "message");
+  CheckFrameResult(r);
+  return r;
+}
+
+ResultsWriter::ResultsWriter(const std::string& path_or_dash)
+    : path_(path_or_dash == "-" ? "stdout" : path_or_dash),
+      file_(path_or_dash == "-" ? stdout : std::fopen(path_or_dash.c_str(), "w")) {
+  CheckInput(file_ != nullptr, path_ + ": cannot open results file for writing");
+}
+
+ResultsWriter::~ResultsWriter() {
+  if (file_ != stdout) std::fclose(file_);
+}
+
+void ResultsWriter::Write(const FrameResult& result) {
+  const std::string line = ToJsonLine(result) + "\n";
+  const bool written = std::fputs(line.c_str(), file_) >= 0 && std::fflush(file_) == 0;
+  CheckInput(written, path_ + ": cannot write results");
+}
+
+std::vector<FrameResult> ReadResults(const std::string& path, ReadReport* report) {
+  std::ifstream in(path);
+  CheckInput(in.good(), path + ": cannot open results file");
+  std::vector<FrameResult> results;
+  std::string line;
+  for (int line_number = 1; std::getline(in, line); ++line_number) {
+    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+    if (report) ++report->lines;
+    try {
+      results.push_back(ParseJsonLine(line));
+    } catch (const InputError& e) {
+      if (!report) throw InputError(path + ": line " + std::to_string(line_number) + ": " + e.what());
+      report->malformed.push_back({line_number, e.what()});
+    }
+  }
+  return results;
+}
+
+}  // namespace drogue
