@@ -1,7 +1,8 @@
 add_executable(drogue
   main.cc
+  match_command.cc
 )
 target_link_libraries(drogue PRIVATE
-  drogue_util drogue_camera drogue_dataset
+  drogue_util drogue_camera drogue_dataset drogue_match
   CLI11::CLI11 nlohmann_json::nlohmann_json)
 drogue_set_warnings(drogue)

@@ -7,5 +7,7 @@
 
 namespace drogue {
 
+// `drogue match IMG1 IMG2 [--rectified] [--features N] [--no-gms] [--min/max-disparity D]`.
+void AddMatchCommand(CLI::App& app);
 
 }  // namespace drogue
