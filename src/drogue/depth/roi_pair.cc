@@ -59,9 +59,12 @@ RoiPair MakeRoiPair(const RoiPairOptions& options, const StereoRig& rig,
                 roi.left_roi_rect_px.y),
       cv::Point(roi.left_roi_rect_px.br().x - static_cast<int>(std::floor(roi.min_disparity_px)),
                 roi.left_roi_rect_px.br().y));
-  roi.right_roi_rect_px = right_wanted & image;
-  if (roi.right_roi_rect_px.width < roi.left_roi_rect_px.width ||
-      roi.right_roi_rect_px.height < roi.left_roi_rect_px.height / 2) {
+  // Only the columns are clipped: both ROIs keep the same rows, so that rows correspond.
+  const int x0_right = std::max(right_wanted.x, 0);
+  const int x1_right = std::min(right_wanted.br().x, image.width);
+  roi.right_roi_rect_px = cv::Rect(x0_right, right_wanted.y, std::max(x1_right - x0_right, 0),
+                                   right_wanted.height);
+  if (roi.right_roi_rect_px.width < roi.left_roi_rect_px.width) {
     roi.message = "the drogue's right-image region is outside the right image";
     return roi;
   }

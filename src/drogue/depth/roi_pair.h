@@ -28,7 +28,8 @@ struct RoiPair {
   bool success = false;
   std::string message;
   cv::Rect left_roi_rect_px;   // in rectified left pixels
-  cv::Rect right_roi_rect_px;  // in rectified right pixels (same rows as the left ROI)
+  cv::Rect right_roi_rect_px;  // in rectified right pixels: the same rows as the left ROI,
+                               // columns clipped to the image
   cv::Mat left;                // rectified gray ROI images, CV_8UC1
   cv::Mat right;
   double min_disparity_px = 0;  // disparity range of the depth range

@@ -1,0 +1,67 @@
+// The paper's center estimator: stage 2 (section 2.2) and stage 3 (section 2.3).
+//
+// Stage 2. Along the horizontal and the vertical midline of the ROI's depth map (a band of
+// 2 * band_cells + 1 rows, or columns, around the middle one), each cell's value is the
+// mean non-zero depth of the band at that position, 0 where there is none: the profile
+// crosses the ring cone twice and has two bumps. A double Gaussian is fitted to it
+// (double_gaussian.h), the ring edges X1..X4 (Y1..Y4) are read off at mean -/+ k sigma
+// (ring_edges.h), and eq. 2 gives the center (paper_eq2.h), in rectified left pixels; it is
+// mapped back to raw left pixels exactly.
+//
+// Stage 3. Where the paper is vague, we chose (and say so here):
+// - "neighborhood X_range = 3, Y_range = 9": the horizontal midline gathers the matched
+//   points within +-X_range px of it, the vertical one those within +-Y_range px, at full
+//   resolution (no depth-map cells), through the stage-2 center rather than the ROI's middle;
+// - "select the matching point closest to the outer side of the inner and outer ring
+//   edges": each side's outermost and innermost gathered point gives its two edges
+//   (RingEdgesFromSamples, split between the two fitted peaks);
+// - the gradient constraint: each such edge moves to the nearest sub-pixel gradient edge
+//   of the rectified left ROI image along the midline (subpixel_edges.h) within
+//   edge_search_px; an edge with no image edge near it keeps the point's position;
+// - eq. 2 is then solved on these sub-pixel edges with grid factor 1 (px), its -1/+1/+2
+//   terms kept as printed.
+//
+// The weighting. Eq. 2 as printed puts the center nearer the thicker side of the ring.
+// kMirrored weights by the other side (nearer the thinner one), kMidpoint takes the middle
+// of the inner edges; the `offsets` scenario measures which one the geometry supports
+// (README, "Eq. 2 against the geometry").
+#pragma once
+
+#include "drogue/center/double_gaussian.h"
+#include "drogue/center/estimator.h"
+#include "drogue/center/ring_edges.h"
+#include "drogue/center/subpixel_edges.h"
+
+namespace drogue {
+
+struct PaperCenterOptions {
+  enum class Weighting { kPrinted, kMirrored, kMidpoint };
+  Weighting weighting = Weighting::kPrinted;  // which form of eq. 2
+  bool stage3 = true;                // refine with stage 3 (false: the stage-2 result)
+  int band_cells = 2;                // stage 2: half-width of the midline band, cells
+  double edge_sigmas = kBandHalfWidthSigmas;  // stage 2: edges at mean -/+ this * sigma
+  DoubleGaussianFitOptions fit;      // stage 2 fit
+  int x_range_px = 3;                // stage 3: half-width of the horizontal midline band, px
+  int y_range_px = 9;                // stage 3: half-width of the vertical midline band, px
+  double edge_search_px = 3;         // stage 3: farthest move of an edge onto the gradient, px
+  SubpixelEdgeOptions image_edges;   // stage 3: gradient edges along the midlines
+
+  void Check() const;
+};
+
+class PaperCenterEstimator : public CenterEstimator {
+ public:
+  explicit PaperCenterEstimator(const PaperCenterOptions& options);
+  bool NeedsDepth() const override { return true; }
+  CenterResult Estimate(const CenterInput& input) const override;
+
+ private:
+  PaperCenterOptions options_;
+};
+
+// The eq. 2 form of `weighting` on edges given in units of `grid_factor` pixels from the
+// corner at `box_origin_px`.
+double WeightedCenter(PaperCenterOptions::Weighting weighting, const RingEdges& edges,
+                      double box_origin_px, double grid_factor);
+
+}  // namespace drogue

@@ -1,0 +1,52 @@
+#include "drogue/exe/locate_flags.h"
+
+#include <cmath>
+#include <sstream>
+
+#include "drogue/util/error.h"
+
+namespace drogue {
+
+void LocateFlags::Add(CLI::App& cmd) {
+  std::string methods;
+  for (const std::string& name : CenterMethodNames()) methods += (methods.empty() ? "" : ", ") + name;
+  cmd.add_option("--method", options.method, "Center method: " + methods)->capture_default_str();
+  cmd.add_option("--features", options.match.num_features, "ORB features per ROI")
+      ->capture_default_str();
+  cmd.add_option("--min-depth", options.roi.min_depth_mm, "Nearest drogue depth searched, mm")
+      ->capture_default_str();
+  cmd.add_option("--max-depth", options.roi.max_depth_mm, "Farthest drogue depth searched, mm")
+      ->capture_default_str();
+  cmd.add_option("--grid", options.depth.grid_factor,
+                 "Pixels per depth-map cell (the paper's eq. 2 factor)")
+      ->capture_default_str();
+  cmd.add_flag("!--no-compensation", options.compensate,
+               "Use the box as it is (no expansion by resize_scale x grid)");
+}
+
+LocateOptions LocateFlags::ToOptions() const {
+  options.Check();
+  return options;
+}
+
+cv::Rect2d ParseBox(const std::string& text, cv::Size image_size, double min_size_px) {
+  std::stringstream in(text);
+  double v[4];
+  char comma = 0;
+  const bool parsed = (in >> v[0] >> comma) && comma == ',' && (in >> v[1] >> comma) &&
+                      comma == ',' && (in >> v[2] >> comma) && comma == ',' && (in >> v[3]) &&
+                      (in >> std::ws).eof();
+  CheckInput(parsed, "--box '" + text + "': expected x,y,w,h");
+  for (double x : v) CheckInput(std::isfinite(x), "--box '" + text + "': non-finite value");
+  CheckInput(v[2] >= min_size_px && v[3] >= min_size_px,
+             "--box '" + text + "': too small (width and height must be at least " +
+                 std::to_string(static_cast<int>(min_size_px)) + " px)");
+  const cv::Rect2d box(v[0], v[1], v[2], v[3]);
+  CheckInput(box.x >= 0 && box.y >= 0 && box.br().x <= image_size.width &&
+                 box.br().y <= image_size.height,
+             "--box '" + text + "': outside the " + std::to_string(image_size.width) + "x" +
+                 std::to_string(image_size.height) + " image");
+  return box;
+}
+
+}  // namespace drogue

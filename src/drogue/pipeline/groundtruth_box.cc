@@ -1,0 +1,37 @@
+#include "drogue/pipeline/groundtruth_box.h"
+
+#include <cmath>
+
+#include <opencv2/imgproc.hpp>
+
+namespace drogue {
+
+cv::Rect2d GroundTruthBox(const StereoRig& rig, const GroundTruthRow& truth,
+                          double outline_diameter_mm, double depth_mm) {
+  const cv::Vec3d axis = cv::normalize(truth.axis_in_left);
+  const cv::Vec3d rim_center = cv::Vec3d(truth.center_in_left_mm) - depth_mm * axis;
+  // Two unit vectors spanning the rim plane.
+  const cv::Vec3d helper = std::abs(axis[0]) < 0.9 ? cv::Vec3d(1, 0, 0) : cv::Vec3d(0, 1, 0);
+  const cv::Vec3d e1 = cv::normalize(axis.cross(helper));
+  const cv::Vec3d e2 = axis.cross(e1);
+  std::vector<cv::Point3d> circle;
+  constexpr int kPoints = 180;
+  for (int i = 0; i < kPoints; ++i) {
+    const double a = 2 * CV_PI * i / kPoints;
+    const cv::Vec3d p = rim_center + outline_diameter_mm / 2 * (std::cos(a) * e1 + std::sin(a) * e2);
+    circle.emplace_back(p[0], p[1], p[2]);
+  }
+  const std::vector<cv::Point2d> px = ProjectToLeft(rig, circle);
+  double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
+  for (const cv::Point2d& p : px) {
+    x0 = std::min(x0, p.x);
+    y0 = std::min(y0, p.y);
+    x1 = std::max(x1, p.x);
+    y1 = std::max(y1, p.y);
+  }
+  // Box x, y are the first column and row indices: the outline's extreme pixels.
+  return {std::floor(x0), std::floor(y0), std::ceil(x1) - std::floor(x0) + 1,
+          std::ceil(y1) - std::floor(y0) + 1};
+}
+
+}  // namespace drogue

@@ -1,0 +1,84 @@
+// The per-frame pipeline of stages 2 and 3 (DESIGN.md "Pipeline"): given a stereo pair and
+// a box around the drogue in the raw left image, the drogue's center point.
+//
+//   box --compensate (track/resize.h)--> ROI box --roi (depth/roi_pair.h)--> rectified ROI
+//   pair --segment--> ring mask --match (ORB + GMS)--> matches --stereo filter (rows,
+//   disparity range, sub-pixel disparity)--> --depth (triangulate, gate, rasterize)-->
+//   depth map --center (the method's estimator)--> center_px
+//
+// Methods that need no depth (box, ellipse) skip the matching and depth stages.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "drogue/camera/rectification.h"
+#include "drogue/center/methods.h"
+#include "drogue/dataset/results.h"
+#include "drogue/depth/depth_map.h"
+#include "drogue/depth/roi_pair.h"
+#include "drogue/depth/segmentation.h"
+#include "drogue/match/feature_match.h"
+#include "drogue/match/rectified_filter.h"
+#include "drogue/track/resize.h"
+
+namespace drogue {
+
+struct LocateOptions {
+  std::string method = "paper";     // a name of CenterMethodNames()
+  bool compensate = true;           // expand the box by resize_scale x grid (section 3.2)
+  CompensationOptions compensation;
+  RoiPairOptions roi;
+  SegmentationOptions segmentation;
+  FeatureMatchOptions match;
+  RectifiedFilterOptions stereo;    // its disparity range is set per frame from `roi`
+  DepthMapOptions depth;
+  CenterOptions center;
+
+  void Check() const;
+};
+
+struct LocateResult {
+  bool success = false;
+  std::string message;
+  cv::Rect2d roi_box_raw_px;        // the compensated box
+  RoiPair roi;
+  SegmentationResult segmentation;
+  FeatureMatchResult matches;       // in ROI coordinates of each image
+  RectifiedFilterResult stereo;     // in the common column frame (see locator.cc)
+  DepthMapResult depth;
+  CenterResult center;
+  std::vector<std::pair<std::string, double>> timing_ms;  // stage -> ms, "total" last
+};
+
+class Locator {
+ public:
+  // Checks the options and the rig and rectifies the rig once.
+  Locator(const LocateOptions& options, const StereoRig& rig);
+
+  // Runs the stages on one frame: 8-bit gray images of the rig's size (checked: InputError).
+  LocateResult Locate(const cv::Mat& left_raw, const cv::Mat& right_raw,
+                      const cv::Rect2d& box_raw_px) const;
+
+  // The results-format line of a located frame (a failure is a "lost" frame).
+  FrameResult ToFrameResult(int frame, const LocateResult& located) const;
+
+  const StereoRig& rig() const { return rig_; }
+  const Rectification& rectification() const { return rect_; }
+  const LocateOptions& options() const { return options_; }
+
+ private:
+  void RunStages(const cv::Mat& left_raw, const cv::Mat& right_raw, const cv::Rect2d& box_raw_px,
+                 LocateResult& out) const;
+
+  LocateOptions options_;
+  StereoRig rig_;
+  Rectification rect_;
+  std::unique_ptr<CenterEstimator> estimator_;
+};
+
+}  // namespace drogue
