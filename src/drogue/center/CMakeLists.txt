@@ -1,0 +1,16 @@
+drogue_add_module(center SRCS
+  double_gaussian.cc
+  ring_edges.cc
+  paper_eq2.cc
+  subpixel_edges.cc
+  ellipse.cc
+  baselines.cc
+  paper_center.cc
+  methods.cc
+  DEPS drogue_depth drogue_camera drogue_util ${OpenCV_LIBS} Ceres::ceres Eigen3::Eigen)
+
+drogue_add_test(center double_gaussian SRCS double_gaussian_test.cc DEPS drogue_center)
+drogue_add_test(center ring_edges SRCS ring_edges_test.cc DEPS drogue_center)
+drogue_add_test(center paper_eq2 SRCS paper_eq2_test.cc DEPS drogue_center)
+drogue_add_test(center subpixel_edges SRCS subpixel_edges_test.cc DEPS drogue_center)
+drogue_add_test(center ellipse SRCS ellipse_test.cc DEPS drogue_center)

@@ -1,0 +1,117 @@
+#include "drogue/center/subpixel_edges.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "drogue/util/error.h"
+
+namespace drogue {
+namespace {
+
+double PixelAt(const cv::Mat& gray, int x, int y) {
+  x = std::clamp(x, 0, gray.cols - 1);
+  y = std::clamp(y, 0, gray.rows - 1);
+  switch (gray.depth()) {
+    case CV_8U: return gray.at<uchar>(y, x);
+    case CV_32F: return gray.at<float>(y, x);
+    default: return gray.at<double>(y, x);
+  }
+}
+
+double Bilinear(const cv::Mat& gray, cv::Point2d p) {
+  const int x0 = static_cast<int>(std::floor(p.x));
+  const int y0 = static_cast<int>(std::floor(p.y));
+  const double fx = p.x - x0, fy = p.y - y0;
+  return (1 - fy) * ((1 - fx) * PixelAt(gray, x0, y0) + fx * PixelAt(gray, x0 + 1, y0)) +
+         fy * ((1 - fx) * PixelAt(gray, x0, y0 + 1) + fx * PixelAt(gray, x0 + 1, y0 + 1));
+}
+
+// Offset of the vertex of the parabola through (-1, a), (0, b), (1, c), in steps.
+double ParabolaVertex(double a, double b, double c) {
+  const double curvature = a - 2 * b + c;
+  return curvature < 0 ? 0.5 * (a - c) / curvature : 0.0;
+}
+
+}  // namespace
+
+LineProfile SampleLine(const cv::Mat& gray, cv::Point2d from_px, cv::Point2d to_px,
+                       double step_px) {
+  CheckInput(!gray.empty() && gray.channels() == 1 &&
+                 (gray.depth() == CV_8U || gray.depth() == CV_32F || gray.depth() == CV_64F),
+             "SampleLine: image must be a non-empty one-channel CV_8U, CV_32F or CV_64F image");
+  CheckInput(std::isfinite(step_px) && step_px > 0, "SampleLine: step_px must be positive");
+  const double length_px = cv::norm(to_px - from_px);
+  CheckInput(std::isfinite(length_px) && length_px > 0, "SampleLine: segment has zero length");
+  LineProfile profile;
+  profile.from_px = from_px;
+  profile.direction = (to_px - from_px) / length_px;
+  profile.step_px = step_px;
+  // The small epsilon keeps the end point when the length is a multiple of the step.
+  const int num_samples = static_cast<int>(std::floor(length_px / step_px + 1e-9)) + 1;
+  profile.values.resize(num_samples);
+  for (int i = 0; i < num_samples; ++i) profile.values[i] = Bilinear(gray, profile.PointAt(i * step_px));
+  return profile;
+}
+
+std::vector<double> GradientAlongLine(const LineProfile& profile, double smoothing_px) {
+  CheckInput(std::isfinite(smoothing_px) && smoothing_px >= 0,
+             "GradientAlongLine: smoothing_px must be >= 0");
+  std::vector<double> v = profile.values;
+  const double sigma = smoothing_px / profile.step_px;  // in samples
+  if (sigma > 0 && !v.empty()) {
+    const int radius = static_cast<int>(std::ceil(3 * sigma));
+    std::vector<double> kernel(2 * radius + 1);
+    double sum = 0;
+    for (int k = -radius; k <= radius; ++k) sum += kernel[k + radius] = std::exp(-0.5 * k * k / (sigma * sigma));
+    const int n = static_cast<int>(v.size());
+    for (int i = 0; i < n; ++i) {
+      double smoothed = 0;
+      for (int k = -radius; k <= radius; ++k) {
+        smoothed += kernel[k + radius] * profile.values[std::clamp(i + k, 0, n - 1)];
+      }
+      v[i] = smoothed / sum;
+    }
+  }
+  std::vector<double> gradient(v.size(), 0.0);
+  for (size_t i = 1; i + 1 < v.size(); ++i) gradient[i] = (v[i + 1] - v[i - 1]) / (2 * profile.step_px);
+  return gradient;
+}
+
+void SubpixelEdgeOptions::Check() const {
+  CheckInput(std::isfinite(min_strength) && min_strength > 0,
+             "SubpixelEdgeOptions.min_strength must be positive");
+  CheckInput(std::isfinite(smoothing_px) && smoothing_px >= 0,
+             "SubpixelEdgeOptions.smoothing_px must be >= 0");
+}
+
+std::vector<SubpixelEdge> FindSubpixelEdges(const SubpixelEdgeOptions& options,
+                                            const LineProfile& profile) {
+  options.Check();
+  const std::vector<double> gradient = GradientAlongLine(profile, options.smoothing_px);
+  std::vector<SubpixelEdge> edges;
+  // Gradient ends are 0, so peaks are searched at 2 .. n-3 where both neighbours are real.
+  for (size_t i = 2; i + 2 < gradient.size(); ++i) {
+    const double a = std::abs(gradient[i - 1]), b = std::abs(gradient[i]), c = std::abs(gradient[i + 1]);
+    if (b < options.min_strength || b < a || b <= c) continue;
+    const EdgePolarity polarity = gradient[i] > 0 ? EdgePolarity::kDarkToBright : EdgePolarity::kBrightToDark;
+    if (options.polarity != EdgePolarity::kAny && options.polarity != polarity) continue;
+    double offset, strength;
+    if (a > 0 && c > 0) {
+      const double la = std::log(a), lb = std::log(b), lc = std::log(c);
+      offset = ParabolaVertex(la, lb, lc);
+      strength = std::exp(lb - 0.25 * (la - lc) * offset);
+    } else {
+      offset = ParabolaVertex(a, b, c);
+      strength = b - 0.25 * (a - c) * offset;
+    }
+    SubpixelEdge edge;
+    edge.position_px = (static_cast<double>(i) + offset) * profile.step_px;
+    edge.point_px = profile.PointAt(edge.position_px);
+    edge.polarity = polarity;
+    edge.strength = strength;
+    edges.push_back(edge);
+  }
+  return edges;
+}
+
+}  // namespace drogue
