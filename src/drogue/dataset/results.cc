@@ -82,7 +82,7 @@ std::vector<double> OptionalArray(const Json& j, const char* key, std::size_t si
   if (!j.contains(key)) return {};
   const Json& a = j.at(key);
   CheckInput(a.is_array() && a.size() == size, std::string("\"") + key + "\" must be an array of " +
-                                                    std::to_string(size) + " numbers");
+                                                   std::to_string(size) + " numbers");
   std::vector<double> values;
   for (const Json& v : a) values.push_back(Number(v, key));
   return values;
@@ -139,8 +139,10 @@ FrameResult ParseJsonLine(const std::string& line) {
   if (auto v = OptionalArray(j, "center_mm", 3); !v.empty()) {
     r.center_in_left_mm = cv::Point3d(v[0], v[1], v[2]);
   }
-  if (auto v = OptionalArray(j, "axis", 3); !v.empty()) r.axis_in_left = cv::Vec3d(v[0], v[1], v[2]);
-  if (auto v = OptionalArray(j, "box", 4); !v.empty()) r.box_px = cv::Rect2d(v[0], v[1], v[2], v[3]);
+  if (auto v = OptionalArray(j, "axis", 3); !v.empty())
+    r.axis_in_left = cv::Vec3d(v[0], v[1], v[2]);
+  if (auto v = OptionalArray(j, "box", 4); !v.empty())
+    r.box_px = cv::Rect2d(v[0], v[1], v[2], v[3]);
   r.confidence = Number(Require(j, "confidence"), "confidence");
   if (j.contains("sigma_px")) r.sigma_px = Number(j.at("sigma_px"), "sigma_px");
   r.method = String(Require(j, "method"), "method");
@@ -181,7 +183,8 @@ std::vector<FrameResult> ReadResults(const std::string& path, ReadReport* report
     try {
       results.push_back(ParseJsonLine(line));
     } catch (const InputError& e) {
-      if (!report) throw InputError(path + ": line " + std::to_string(line_number) + ": " + e.what());
+      if (!report)
+        throw InputError(path + ": line " + std::to_string(line_number) + ": " + e.what());
       report->malformed.push_back({line_number, e.what()});
     }
   }

@@ -32,15 +32,15 @@ namespace drogue {
 
 struct FrameResult {
   int frame = 0;
-  bool ok = false;                           // status "ok" (true) or "lost" (false)
-  std::optional<cv::Point2d> center_px;      // raw left image, px
+  bool ok = false;                       // status "ok" (true) or "lost" (false)
+  std::optional<cv::Point2d> center_px;  // raw left image, px
   std::optional<cv::Point3d> center_in_left_mm;
-  std::optional<cv::Vec3d> axis_in_left;     // unit
-  std::optional<cv::Rect2d> box_px;          // raw left image, px
-  double confidence = 0;                     // [0,1]
-  std::optional<double> sigma_px;            // predicted 1-sigma error per image axis, px
+  std::optional<cv::Vec3d> axis_in_left;  // unit
+  std::optional<cv::Rect2d> box_px;       // raw left image, px
+  double confidence = 0;                  // [0,1]
+  std::optional<double> sigma_px;         // predicted 1-sigma error per image axis, px
   std::string method;
-  std::vector<std::pair<std::string, double>> timing_ms;  // stage -> ms, pipeline order; "total" last
+  std::vector<std::pair<std::string, double>> timing_ms;  // stage, ms; in order, "total" last
   std::string message;
 };
 
@@ -74,8 +74,8 @@ class ResultsWriter {
 };
 
 struct MalformedLine {
-  int line = 0;          // 1-based line number in the file
-  std::string message;   // what is wrong with it
+  int line = 0;         // 1-based line number in the file
+  std::string message;  // what is wrong with it
 };
 
 struct ReadReport {

@@ -99,18 +99,18 @@ TEST(FrameResultJson, ParserRejectsMalformedLines) {
       "",
       "{\"frame\":",
       "[1,2]",
-      std::string(R"({"status":"lost",)") + kTiming + "}",                        // no frame
+      std::string(R"({"status":"lost",)") + kTiming + "}",  // no frame
       std::string(R"({"frame":-1,"status":"lost",)") + kTiming + "}",
       std::string(R"({"frame":1.5,"status":"lost",)") + kTiming + "}",
       std::string(R"({"frame":1,"status":"maybe",)") + kTiming + "}",
-      std::string(R"({"frame":1,"status":"ok",)") + kTiming + "}",                // no center
+      std::string(R"({"frame":1,"status":"ok",)") + kTiming + "}",  // no center
       std::string(R"({"frame":1,"status":"ok","center_px":[NaN,2],)") + kTiming + "}",
       std::string(R"({"frame":1,"status":"ok","center_px":[1],)") + kTiming + "}",
       std::string(R"({"frame":1,"status":"ok","center_px":[1,null],)") + kTiming + "}",
       std::string(R"({"frame":1,"status":"lost","center_px":[1,2],)") + kTiming + "}",
-      R"({"frame":1,"status":"lost","method":"m","timing_ms":{}})",                 // no confidence
-      R"({"frame":1,"status":"lost","confidence":1,"timing_ms":{}})",               // no method
-      R"({"frame":1,"status":"lost","confidence":1,"method":"m"})",                 // no timing
+      R"({"frame":1,"status":"lost","method":"m","timing_ms":{}})",    // no confidence
+      R"({"frame":1,"status":"lost","confidence":1,"timing_ms":{}})",  // no method
+      R"({"frame":1,"status":"lost","confidence":1,"method":"m"})",    // no timing
   };
   for (const std::string& line : bad) {
     EXPECT_THROW(ParseJsonLine(line), InputError) << line;

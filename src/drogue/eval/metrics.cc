@@ -183,9 +183,6 @@ std::string FormatTable(const EvalReport& report) {
     }
     text += line + "\n";
   }
-  for (const MalformedLine& bad : report.malformed) {
-    text += "malformed line " + count(bad.line) + ": " + bad.message + "\n";
-  }
   return text;
 }
 

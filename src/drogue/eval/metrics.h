@@ -35,9 +35,9 @@ namespace drogue {
 
 struct MethodMetrics {
   std::string method;
-  int frames = 0;  // results matched to ground truth, ok + lost
-  int ok = 0;      // matched and ok: the frames the errors are over
-  int lost = 0;    // matched and lost
+  int frames = 0;                                // results matched to ground truth, ok + lost
+  int ok = 0;                                    // matched and ok: the frames the errors are over
+  int lost = 0;                                  // matched and lost
   std::vector<int> missing_frames;               // ground-truth frames without a result
   std::vector<int> without_ground_truth_frames;  // results whose frame has no ground truth
   std::vector<int> duplicate_frames;             // one entry per extra result of a frame
@@ -68,8 +68,9 @@ double Percentile(std::vector<double> values, double p);
 EvalReport Evaluate(const std::vector<GroundTruthRow>& ground_truth,
                     const std::vector<FrameResult>& results, const ReadReport& read_report);
 
-// A human-readable table: one column per method, one row per figure ("-" where absent),
-// then the counts of problems and the malformed lines with their numbers.
+// A human-readable table: a line of totals (ground-truth frames, result lines, malformed
+// lines), then one column per method and one row per figure ("-" where absent). The malformed
+// lines themselves are in the JSON (and the CLI lists them on stderr).
 std::string FormatTable(const EvalReport& report);
 
 // The same as one JSON object; absent figures are null.

@@ -95,10 +95,14 @@ TEST(Evaluate, CountsLostMissingUnmatchedAndDuplicateFramesPerMethod) {
   const std::vector<GroundTruthRow> truth = {Truth(0, 10, 10), Truth(1, 20, 10), Truth(2, 30, 10),
                                              Truth(3, 40, 10)};
   const std::vector<FrameResult> results = {
-      Ok("a", truth[0], 1, 0),     Ok("b", truth[0], 0, 2),    Lost("a", 1),
+      Ok("a", truth[0], 1, 0),
+      Ok("b", truth[0], 0, 2),
+      Lost("a", 1),
       Ok("a", truth[0], 100, 100),  // duplicate of frame 0: the first one counts
-      Ok("b", truth[1], 0, -2),    Ok("b", truth[2], 0, 2),    Ok("b", truth[3], 0, -2),
-      Lost("a", 9),                 // no ground truth
+      Ok("b", truth[1], 0, -2),
+      Ok("b", truth[2], 0, 2),
+      Ok("b", truth[3], 0, -2),
+      Lost("a", 9),  // no ground truth
   };
   const EvalReport report = Evaluate(truth, results, ReadReport{});
   ASSERT_EQ(report.methods.size(), 2u);
@@ -156,7 +160,7 @@ TEST(EvalReportOutput, JsonAndTableCarryTheFiguresAndTheMalformedLines) {
   const std::string table = FormatTable(report);
   EXPECT_NE(table.find("rms u (px)"), std::string::npos);
   EXPECT_NE(table.find("1.8257"), std::string::npos);  // sqrt(10/3) = 1.82574...
-  EXPECT_NE(table.find("malformed line 7: not JSON"), std::string::npos);
+  EXPECT_NE(table.find("1 malformed"), std::string::npos);
 }
 
 }  // namespace
