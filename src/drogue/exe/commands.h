@@ -7,6 +7,8 @@
 
 namespace drogue {
 
+// `drogue eval DIR --results FILE.jsonl [--json]`: accuracy against DIR/groundtruth.csv.
+void AddEvalCommand(CLI::App& app);
 // `drogue match IMG1 IMG2 [--rectified] [--features N] [--no-gms] [--min/max-disparity D]`.
 void AddMatchCommand(CLI::App& app);
 

@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   app.set_help_all_flag("--help-all", "Show the help of every subcommand");
   // The table of subcommands, one line each.
   const std::vector<void (*)(CLI::App&)> commands = {
+      drogue::AddEvalCommand,
       drogue::AddMatchCommand,
   };
   for (auto add : commands) add(app);
