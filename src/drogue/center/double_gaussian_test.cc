@@ -107,6 +107,19 @@ TEST(DoubleGaussianFit, FitsTwoFlatBandsOfTheSegmentedDepthMap) {
   EXPECT_GT(result.model.sigma1, result.model.sigma2);
 }
 
+TEST(DoubleGaussianFit, FitsBandsWithCellsMissingInsideWhenTheyAreLeftOut) {
+  // Sparse matches: every third cell of each band has no depth. The caller leaves such cells
+  // out (they are unknown, not background); the bands' means still come back.
+  std::vector<cv::Point2d> samples;
+  for (const auto& s : TwoBands(100, 20, 35, 60, 70, 3000)) {
+    if (s.y == 0 || static_cast<int>(s.x) % 3 != 0) samples.push_back(s);
+  }
+  const auto result = FitDoubleGaussian({}, samples);
+  ASSERT_TRUE(result.success) << result.message;
+  EXPECT_NEAR(result.model.mean1, 27.5, 0.25);
+  EXPECT_NEAR(result.model.mean2, 65.0, 0.25);
+}
+
 TEST(DoubleGaussianFit, FailsCleanlyOnEmptyProfile) {
   const auto result = FitDoubleGaussian({}, {});
   EXPECT_FALSE(result.success);
