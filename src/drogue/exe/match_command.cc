@@ -36,8 +36,8 @@ cv::Mat ReadGray(const std::string& path) {
 
 void PrintMatches(const std::vector<PointMatch>& matches) {
   for (const PointMatch& m : matches) {
-    const nlohmann::ordered_json line = {{"x1", m.point1_px.x}, {"y1", m.point1_px.y},
-                                         {"x2", m.point2_px.x}, {"y2", m.point2_px.y}};
+    const nlohmann::ordered_json line = {
+        {"x1", m.point1_px.x}, {"y1", m.point1_px.y}, {"x2", m.point2_px.x}, {"y2", m.point2_px.y}};
     std::cout << line.dump() << "\n";
   }
 }
@@ -65,10 +65,8 @@ void RunMatch(MatchArgs args) {
   }
   const RectifiedFilterResult filtered =
       FilterRectifiedMatches(args.filter, image1, image2, matched.matches);
-  std::fprintf(stderr,
-               "drogue match: rows agree %d, disparity in range %d, sub-pixel refined %d\n",
-               filtered.num_row_consistent, filtered.num_disparity_in_range,
-               filtered.num_refined);
+  std::fprintf(stderr, "drogue match: rows agree %d, disparity in range %d, sub-pixel refined %d\n",
+               filtered.num_row_consistent, filtered.num_disparity_in_range, filtered.num_refined);
   if (!filtered.success) std::fprintf(stderr, "drogue match: %s\n", filtered.message.c_str());
   PrintMatches(filtered.matches);
 }

@@ -38,7 +38,8 @@ using Descriptor = std::array<std::uint64_t, 4>;  // one 256-bit ORB descriptor
 std::vector<Descriptor> ToDescriptors(const cv::Mat& rows) {
   CV_Assert(rows.type() == CV_8UC1 && rows.cols == static_cast<int>(sizeof(Descriptor)));
   std::vector<Descriptor> descriptors(rows.rows);
-  for (int i = 0; i < rows.rows; ++i) std::memcpy(descriptors[i].data(), rows.ptr(i), sizeof(Descriptor));
+  for (int i = 0; i < rows.rows; ++i)
+    std::memcpy(descriptors[i].data(), rows.ptr(i), sizeof(Descriptor));
   return descriptors;
 }
 
@@ -58,11 +59,10 @@ inline int HammingDistance(const Descriptor& a, const Descriptor& b) {
 // Brute-force nearest neighbours by Hamming distance, for every keypoint of image 1 among
 // the keypoints of image 2 (only those within row_band_px rows when row_band_px >= 0).
 // With cross_check, a pair is kept only when each is the other's nearest neighbour.
-DROGUE_POPCOUNT_CLONES std::vector<PointMatch> MatchNearest(const std::vector<cv::KeyPoint>& keypoints1,
-                                     const cv::Mat& descriptor_rows1,
-                                     const std::vector<cv::KeyPoint>& keypoints2,
-                                     const cv::Mat& descriptor_rows2, double row_band_px,
-                                     bool cross_check) {
+DROGUE_POPCOUNT_CLONES std::vector<PointMatch> MatchNearest(
+    const std::vector<cv::KeyPoint>& keypoints1, const cv::Mat& descriptor_rows1,
+    const std::vector<cv::KeyPoint>& keypoints2, const cv::Mat& descriptor_rows2,
+    double row_band_px, bool cross_check) {
   const std::vector<Descriptor> descriptors1 = ToDescriptors(descriptor_rows1);
   const std::vector<Descriptor> descriptors2 = ToDescriptors(descriptor_rows2);
   // Image-2 keypoints sorted by row, so that a row band is a contiguous range.
@@ -135,10 +135,10 @@ FeatureMatchResult MatchFeatures(const FeatureMatchOptions& options, const cv::M
   CheckMask(mask2, gray2, "mask2");
 
   Timer timer;
-  const cv::Ptr<cv::ORB> orb = cv::ORB::create(
-      options.num_features, static_cast<float>(options.pyramid_scale), options.pyramid_levels,
-      options.patch_size_px, 0, 2, cv::ORB::HARRIS_SCORE, options.patch_size_px,
-      options.fast_threshold);
+  const cv::Ptr<cv::ORB> orb =
+      cv::ORB::create(options.num_features, static_cast<float>(options.pyramid_scale),
+                      options.pyramid_levels, options.patch_size_px, 0, 2, cv::ORB::HARRIS_SCORE,
+                      options.patch_size_px, options.fast_threshold);
   std::vector<cv::KeyPoint> keypoints1, keypoints2;
   cv::Mat descriptors1, descriptors2;
   orb->detectAndCompute(gray1, mask1, keypoints1, descriptors1);
@@ -152,9 +152,8 @@ FeatureMatchResult MatchFeatures(const FeatureMatchOptions& options, const cv::M
   }
 
   timer.Restart();
-  std::vector<PointMatch> putative = MatchNearest(keypoints1, descriptors1, keypoints2,
-                                                  descriptors2, options.row_band_px,
-                                                  options.cross_check);
+  std::vector<PointMatch> putative = MatchNearest(
+      keypoints1, descriptors1, keypoints2, descriptors2, options.row_band_px, options.cross_check);
   result.matching_ms = timer.ElapsedMs();
   result.num_putative = static_cast<int>(putative.size());
 

@@ -16,20 +16,20 @@
 namespace drogue {
 
 struct FeatureMatchOptions {
-  int num_features = 5000;      // most ORB keypoints kept per image, count
-  int fast_threshold = 20;      // FAST corner threshold, gray levels
+  int num_features = 5000;  // most ORB keypoints kept per image, count
+  int fast_threshold = 20;  // FAST corner threshold, gray levels
   // ORB pyramid levels, count. The two views of a stereo pair share one scale, and keypoints
   // of coarse levels are placed less precisely, so few levels suffice.
   int pyramid_levels = 3;
-  double pyramid_scale = 1.2;   // ORB pyramid decimation ratio between levels, > 1
-  int patch_size_px = 31;       // ORB descriptor patch and image border without keypoints, px
-  bool cross_check = true;      // keep only mutual nearest neighbours
+  double pyramid_scale = 1.2;  // ORB pyramid decimation ratio between levels, > 1
+  int patch_size_px = 31;      // ORB descriptor patch and image border without keypoints, px
+  bool cross_check = true;     // keep only mutual nearest neighbours
   // Rectified pairs: match only keypoints whose rows differ by at most this, px (far fewer
   // comparisons than the whole image); < 0 searches the whole image.
   double row_band_px = -1;
-  bool use_gms = true;          // filter the putative matches with GMS
+  bool use_gms = true;  // filter the putative matches with GMS
   GmsOptions gms;
-  int min_matches = 8;          // fewest surviving matches for success, count
+  int min_matches = 8;  // fewest surviving matches for success, count
 
   // Throws InputError naming the field of any value out of range.
   void Check() const;
@@ -41,10 +41,10 @@ struct FeatureMatchResult {
   std::vector<PointMatch> matches;  // the surviving matches
   int num_keypoints1 = 0;
   int num_keypoints2 = 0;
-  int num_putative = 0;             // nearest-neighbour matches
-  int num_gms_inliers = 0;          // = num_putative when use_gms is off
-  double orb_ms = 0;                // keypoints and descriptors of both images
-  double matching_ms = 0;           // brute-force matching
+  int num_putative = 0;     // nearest-neighbour matches
+  int num_gms_inliers = 0;  // = num_putative when use_gms is off
+  double orb_ms = 0;        // keypoints and descriptors of both images
+  double matching_ms = 0;   // brute-force matching
   double gms_ms = 0;
 };
 

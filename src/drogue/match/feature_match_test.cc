@@ -23,8 +23,8 @@ struct WarpedPair {
 WarpedPair MakeWarpedPair(cv::Size size) {
   WarpedPair pair;
   pair.image1 = RandomTexture(size, 7);
-  cv::Mat rotation = cv::getRotationMatrix2D({(size.width - 1) / 2.0f, (size.height - 1) / 2.0f},
-                                             12.0, 1.0);
+  cv::Mat rotation =
+      cv::getRotationMatrix2D({(size.width - 1) / 2.0f, (size.height - 1) / 2.0f}, 12.0, 1.0);
   rotation.at<double>(0, 2) += 9.5;
   rotation.at<double>(1, 2) += -6.25;
   pair.image2_from_image1 = cv::Matx23d(rotation);

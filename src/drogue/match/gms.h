@@ -31,12 +31,12 @@
 namespace drogue {
 
 struct GmsOptions {
-  int grid_cols = 20;          // cells across each image, count
-  int grid_rows = 20;          // cells down each image, count
-  double alpha = 6.0;          // threshold factor of alpha * sqrt(n), dimensionless
-  bool with_rotation = true;   // also try the 3x3 pattern turned by k * 45 degrees
-  bool with_scale = false;     // also try image-2 grids at scales 1/2 .. 2
-  int min_inliers = 1;         // fewest inliers for success, count
+  int grid_cols = 20;         // cells across each image, count
+  int grid_rows = 20;         // cells down each image, count
+  double alpha = 6.0;         // threshold factor of alpha * sqrt(n), dimensionless
+  bool with_rotation = true;  // also try the 3x3 pattern turned by k * 45 degrees
+  bool with_scale = false;    // also try image-2 grids at scales 1/2 .. 2
+  int min_inliers = 1;        // fewest inliers for success, count
 
   // Throws InputError naming the field: non-positive grid or min_inliers, alpha <= 0.
   void Check() const;
@@ -47,13 +47,13 @@ struct GmsResult {
   std::string message;
   std::vector<bool> is_inlier;  // one per input match
   int num_inliers = 0;
-  int rotation_steps = 0;       // winning rotation k (pattern turned by k * 45 degrees)
-  double scale = 1.0;           // winning image-2 grid scale
+  int rotation_steps = 0;  // winning rotation k (pattern turned by k * 45 degrees)
+  double scale = 1.0;      // winning image-2 grid scale
 };
 
 // Runs GMS on matches between an image of size `image_size1` and one of `image_size2`.
 // Fails (success = false) when there are no matches or fewer than min_inliers survive.
-GmsResult FilterMatchesGms(const GmsOptions& options, cv::Size image_size1,
-                           cv::Size image_size2, const std::vector<PointMatch>& matches);
+GmsResult FilterMatchesGms(const GmsOptions& options, cv::Size image_size1, cv::Size image_size2,
+                           const std::vector<PointMatch>& matches);
 
 }  // namespace drogue

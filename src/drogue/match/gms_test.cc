@@ -24,8 +24,9 @@ std::vector<PointMatch> SyntheticMatches(cv::Size size1, cv::Size size2, int num
     matches.push_back({p1, p2});
   }
   for (int i = 0; i < num_random; ++i) {
-    matches.push_back({{rng.uniform(0.0, size1.width - 1.0), rng.uniform(0.0, size1.height - 1.0)},
-                       {rng.uniform(0.0, size2.width - 1.0), rng.uniform(0.0, size2.height - 1.0)}});
+    matches.push_back(
+        {{rng.uniform(0.0, size1.width - 1.0), rng.uniform(0.0, size1.height - 1.0)},
+         {rng.uniform(0.0, size2.width - 1.0), rng.uniform(0.0, size2.height - 1.0)}});
   }
   return matches;
 }
@@ -35,8 +36,9 @@ cv::Point2d RotateAndShift(cv::Point2d p, cv::Size size, double degrees, cv::Poi
   const double a = degrees * CV_PI / 180;
   const cv::Point2d c((size.width - 1) / 2.0, (size.height - 1) / 2.0);
   const cv::Point2d q = p - c;
-  return c + cv::Point2d(std::cos(a) * q.x - std::sin(a) * q.y,
-                         std::sin(a) * q.x + std::cos(a) * q.y) + shift;
+  return c +
+         cv::Point2d(std::cos(a) * q.x - std::sin(a) * q.y, std::sin(a) * q.x + std::cos(a) * q.y) +
+         shift;
 }
 
 struct Tally {
@@ -59,9 +61,12 @@ Tally Count(const GmsResult& result, int num_true) {
 TEST(Gms, KeepsSmoothMotionAndRejectsRandomMatches) {
   const cv::Size size(640, 480);
   const int num_true = 2000, num_random = 2000;
-  const auto matches = SyntheticMatches(size, size, num_true, num_random, [&](cv::Point2d p) {
-    return RotateAndShift(p, size, 10.0, {15, -8});
-  }, 1);
+  const auto matches = SyntheticMatches(
+      size, size, num_true, num_random,
+      [&](cv::Point2d p) {
+        return RotateAndShift(p, size, 10.0, {15, -8});
+      },
+      1);
   const GmsResult result = FilterMatchesGms(GmsOptions(), size, size, matches);
   ASSERT_TRUE(result.success) << result.message;
   const Tally tally = Count(result, num_true);
@@ -74,9 +79,9 @@ TEST(Gms, RecoversAQuarterTurnOnlyWithRotationPatterns) {
   const cv::Size size1(640, 480), size2(480, 640);
   const int num_true = 2000, num_random = 1000;
   // Image 2 is image 1 turned by 90 degrees clockwise.
-  const auto matches = SyntheticMatches(size1, size2, num_true, num_random, [&](cv::Point2d p) {
-    return cv::Point2d(size1.height - 1 - p.y, p.x);
-  }, 2);
+  const auto matches = SyntheticMatches(
+      size1, size2, num_true, num_random,
+      [&](cv::Point2d p) { return cv::Point2d(size1.height - 1 - p.y, p.x); }, 2);
   GmsOptions options;
   const GmsResult with_rotation = FilterMatchesGms(options, size1, size2, matches);
   ASSERT_TRUE(with_rotation.success) << with_rotation.message;
@@ -94,9 +99,12 @@ TEST(Gms, RecoversAZoomWithScalePatterns) {
   const cv::Size size(640, 480);
   const int num_true = 2000, num_random = 1000;
   // Image 2 shows the center half of image 1 at twice the size.
-  const auto matches = SyntheticMatches(size, size, num_true, num_random, [&](cv::Point2d p) {
-    return cv::Point2d(2 * (p.x - size.width / 4.0), 2 * (p.y - size.height / 4.0));
-  }, 3);
+  const auto matches = SyntheticMatches(
+      size, size, num_true, num_random,
+      [&](cv::Point2d p) {
+        return cv::Point2d(2 * (p.x - size.width / 4.0), 2 * (p.y - size.height / 4.0));
+      },
+      3);
   GmsOptions options;
   options.with_scale = true;
   const GmsResult result = FilterMatchesGms(options, size, size, matches);
@@ -109,7 +117,8 @@ TEST(Gms, RecoversAZoomWithScalePatterns) {
 
 TEST(Gms, RejectsAlmostAllOfPurelyRandomMatches) {
   const cv::Size size(640, 480);
-  const auto matches = SyntheticMatches(size, size, 0, 3000, [](cv::Point2d p) { return p; }, 4);
+  const auto matches = SyntheticMatches(
+      size, size, 0, 3000, [](cv::Point2d p) { return p; }, 4);
   const GmsResult result = FilterMatchesGms(GmsOptions(), size, size, matches);
   EXPECT_LE(result.num_inliers, 0.02 * 3000);
 }

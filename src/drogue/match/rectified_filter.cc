@@ -2,36 +2,59 @@
 
 #include <cmath>
 
-#include <opencv2/imgproc.hpp>
-
 #include "drogue/util/error.h"
 
 namespace drogue {
 namespace {
 
+// Bilinear samples of the 8-bit `image` on the grid of out's size centred at `center`
+// (sample (x, y) at center + (x - cols/2, y - rows/2)). All samples share one fractional
+// offset, so one set of weights serves. The grid and its right/lower neighbours must be
+// inside the image (Inside()).
+void SampleGrid(const cv::Mat& image, cv::Point2d center, cv::Mat_<float>& out) {
+  const double x0 = center.x - out.cols / 2, y0 = center.y - out.rows / 2;
+  const int ix = static_cast<int>(std::floor(x0)), iy = static_cast<int>(std::floor(y0));
+  const float fx = static_cast<float>(x0 - ix), fy = static_cast<float>(y0 - iy);
+  for (int y = 0; y < out.rows; ++y) {
+    const uchar* top = image.ptr<uchar>(iy + y) + ix;
+    const uchar* bottom = image.ptr<uchar>(iy + y + 1) + ix;
+    float* row = out[y];
+    for (int x = 0; x < out.cols; ++x) {
+      row[x] = (1 - fy) * ((1 - fx) * top[x] + fx * top[x + 1]) +
+               fy * ((1 - fx) * bottom[x] + fx * bottom[x + 1]);
+    }
+  }
+}
+
 // Makes `patch` zero-mean with unit norm; false when it is flat.
-bool NormalisePatch(cv::Mat& patch) {
-  patch -= cv::mean(patch)[0];
-  const double norm = cv::norm(patch);
-  if (norm < 1e-6) return false;
-  patch /= norm;
+bool NormalisePatch(cv::Mat_<float>& patch) {
+  double sum = 0, sum_sq = 0;
+  for (float v : patch) sum += v;
+  const float mean = static_cast<float>(sum / patch.total());
+  for (float& v : patch) {
+    v -= mean;
+    sum_sq += v * v;
+  }
+  if (sum_sq < 1e-6) return false;
+  const float scale = static_cast<float>(1 / std::sqrt(sum_sq));
+  for (float& v : patch) v *= scale;
   return true;
 }
 
-// ZNCC of a normalised patch with `b`; the zero mean of `normalised` makes sum(a * b) equal
-// to sum(a * (b - mean(b))). -1 when b is flat.
-double Zncc(const cv::Mat& normalised, const cv::Mat& b) {
+// ZNCC of a normalised patch with the window of `strip` starting at column `x0`; the zero
+// mean of `normalised` makes sum(a * b) equal to sum(a * (b - mean(b))). -1 when b is flat.
+double Zncc(const cv::Mat_<float>& normalised, const cv::Mat_<float>& strip, int x0) {
   double dot = 0, sum = 0, sum_sq = 0;
-  for (int y = 0; y < b.rows; ++y) {
-    const float* pa = normalised.ptr<float>(y);
-    const float* pb = b.ptr<float>(y);
-    for (int x = 0; x < b.cols; ++x) {
+  for (int y = 0; y < normalised.rows; ++y) {
+    const float* pa = normalised[y];
+    const float* pb = strip[y] + x0;
+    for (int x = 0; x < normalised.cols; ++x) {
       dot += pa[x] * pb[x];
       sum += pb[x];
       sum_sq += pb[x] * pb[x];
     }
   }
-  const double centred_sq = sum_sq - sum * sum / static_cast<double>(b.total());
+  const double centred_sq = sum_sq - sum * sum / static_cast<double>(normalised.total());
   return centred_sq > 1e-6 ? dot / std::sqrt(centred_sq) : -1.0;
 }
 
@@ -51,8 +74,7 @@ void RectifiedFilterOptions::Check() const {
              "RectifiedFilterOptions.max_disparity_px must be >= min_disparity_px");
   CheckInput(patch_radius_px >= 1, "RectifiedFilterOptions.patch_radius_px must be >= 1");
   CheckInput(search_radius_px >= 1, "RectifiedFilterOptions.search_radius_px must be >= 1");
-  CheckInput(min_zncc >= -1 && min_zncc <= 1,
-             "RectifiedFilterOptions.min_zncc must be in [-1, 1]");
+  CheckInput(min_zncc >= -1 && min_zncc <= 1, "RectifiedFilterOptions.min_zncc must be in [-1, 1]");
   CheckInput(min_matches > 0, "RectifiedFilterOptions.min_matches must be > 0");
 }
 
@@ -81,11 +103,9 @@ RectifiedFilterResult FilterRectifiedMatches(const RectifiedFilterOptions& optio
 
   const int r = options.patch_radius_px;
   const int s = options.search_radius_px;
-  const cv::Size patch_size(2 * r + 1, 2 * r + 1);
   // The right strip holds every candidate patch: step k is the patch centred at column
   // r + s - k of the strip (disparity round(d) + k).
-  const cv::Size strip_size(2 * (r + s) + 1, 2 * r + 1);
-  cv::Mat left_patch, strip;
+  cv::Mat_<float> left_patch(2 * r + 1, 2 * r + 1), strip(2 * r + 1, 2 * (r + s) + 1);
   std::vector<double> zncc(2 * s + 1);
   for (const PointMatch& m : in_range) {
     const double d = m.point1_px.x - m.point2_px.x;
@@ -99,13 +119,12 @@ RectifiedFilterResult FilterRectifiedMatches(const RectifiedFilterOptions& optio
     if (!Inside(m.point1_px, r, r, left.size()) || !Inside(center2, r + s, r, right.size())) {
       continue;
     }
-    cv::getRectSubPix(left, patch_size, cv::Point2f(m.point1_px), left_patch, CV_32F);
+    SampleGrid(left, m.point1_px, left_patch);
     if (!NormalisePatch(left_patch)) continue;
-    cv::getRectSubPix(right, strip_size, cv::Point2f(center2), strip, CV_32F);
+    SampleGrid(right, center2, strip);
     int best = 0;
     for (int k = -s; k <= s; ++k) {
-      const cv::Mat candidate = strip(cv::Rect(s - k, 0, 2 * r + 1, 2 * r + 1));
-      zncc[k + s] = Zncc(left_patch, candidate);
+      zncc[k + s] = Zncc(left_patch, strip, s - k);
       if (zncc[k + s] > zncc[best + s]) best = k;
     }
     if (std::abs(best) == s || zncc[best + s] < options.min_zncc) continue;

@@ -38,12 +38,12 @@ struct RectifiedFilterOptions {
 struct RectifiedFilterResult {
   bool success = false;
   std::string message;
-  std::vector<PointMatch> matches;     // survivors, x2 sub-pixel when refined
-  std::vector<double> disparity_px;    // x1 - x2 of each survivor
+  std::vector<PointMatch> matches;   // survivors, x2 sub-pixel when refined
+  std::vector<double> disparity_px;  // x1 - x2 of each survivor
   int num_input = 0;
-  int num_row_consistent = 0;          // after the row test
-  int num_disparity_in_range = 0;      // after the disparity test
-  int num_refined = 0;                 // after the refinement (= previous when refine is off)
+  int num_row_consistent = 0;      // after the row test
+  int num_disparity_in_range = 0;  // after the disparity test
+  int num_refined = 0;             // after the refinement (= previous when refine is off)
 };
 
 // Filters and refines matches between the rectified images `left` and `right` (8-bit gray,

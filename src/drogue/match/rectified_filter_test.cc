@@ -90,11 +90,11 @@ TEST(FilterRectifiedMatches, KeepsOnlyRowConsistentMatchesInTheDisparityRange) {
   options.min_disparity_px = 2;
   options.max_disparity_px = 40;
   const std::vector<PointMatch> matches = {
-      {{100, 50}, {90, 50.5}},   // kept: d = 10, rows 0.5 px apart
-      {{100, 50}, {90, 52}},     // rows 2 px apart
-      {{100, 50}, {105, 50}},    // negative disparity
-      {{100, 50}, {99, 50}},     // d = 1 < min
-      {{100, 50}, {50, 50}},     // d = 50 > max
+      {{100, 50}, {90, 50.5}},  // kept: d = 10, rows 0.5 px apart
+      {{100, 50}, {90, 52}},    // rows 2 px apart
+      {{100, 50}, {105, 50}},   // negative disparity
+      {{100, 50}, {99, 50}},    // d = 1 < min
+      {{100, 50}, {50, 50}},    // d = 50 > max
   };
   const RectifiedFilterResult result = FilterRectifiedMatches(options, image, image, matches);
   EXPECT_TRUE(result.success);
@@ -142,11 +142,12 @@ TEST(FilterRectifiedMatches, AgreesWithTheGroundTruthOfTheMiddleburyAloePair) {
     const int truth_px = truth.at<uchar>(cvRound(p.y), cvRound(p.x));
     if (truth_px > 0) errors.push_back(std::abs(truth_px - result.disparity_px[i]));
   }
-  const double within = std::count_if(errors.begin(), errors.end(),
-                                      [&](double e) { return e <= kTolerancePx; }) /
-                        static_cast<double>(std::max<size_t>(errors.size(), 1));
-  std::printf("aloe: %d matches, %zu with ground truth, %.2f%% within %.1f px, median error %.3f px\n",
-              result.num_refined, errors.size(), 100 * within, kTolerancePx, Median(errors));
+  const double within =
+      std::count_if(errors.begin(), errors.end(), [&](double e) { return e <= kTolerancePx; }) /
+      static_cast<double>(std::max<size_t>(errors.size(), 1));
+  std::printf(
+      "aloe: %d matches, %zu with ground truth, %.2f%% within %.1f px, median error %.3f px\n",
+      result.num_refined, errors.size(), 100 * within, kTolerancePx, Median(errors));
   EXPECT_GE(errors.size(), 1000u);
   EXPECT_GE(within, 0.95);
 }
