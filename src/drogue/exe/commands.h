@@ -11,5 +11,7 @@ namespace drogue {
 void AddEvalCommand(CLI::App& app);
 // `drogue match IMG1 IMG2 [--rectified] [--features N] [--no-gms] [--min/max-disparity D]`.
 void AddMatchCommand(CLI::App& app);
+// `drogue render --scenario NAME | --scenario-file F.yaml --out DIR [--seed N] [--calib C]`.
+void AddRenderCommand(CLI::App& app);
 
 }  // namespace drogue

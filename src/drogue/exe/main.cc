@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   const std::vector<void (*)(CLI::App&)> commands = {
       drogue::AddEvalCommand,
       drogue::AddMatchCommand,
+      drogue::AddRenderCommand,
   };
   for (auto add : commands) add(app);
   try {

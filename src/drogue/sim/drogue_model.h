@@ -39,7 +39,7 @@ struct DrogueModel {
   double face_albedo = 0.55;          // albedo of the coupling face, [0,1]
   double hole_albedo = 0.03;          // albedo of the central hole, [0,1]
   double texture_contrast = 0.35;     // relative amplitude of the fine texture (0 = none)
-  double texture_cell_mm = 6;         // largest cell of the value-noise texture, mm
+  double texture_cell_mm = 5;         // cell of the value-noise texture (2 octaves), mm
   std::uint64_t texture_seed = 1;     // seed of the texture
 
   // Throws InputError naming the field: non-positive sizes, throat >= rim, hole > throat,

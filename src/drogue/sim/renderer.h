@@ -84,6 +84,7 @@ struct StereoFrame {
   cv::Rect2d box_left_px;            // box of the projected outline, raw left image; empty
   cv::Rect2d box_right_px;           // without a drogue; same in the raw right image
   bool inside_images = false;        // the whole outline projects inside both images
+  std::string message;               // notes: the background texture used (or its fallback)
 };
 
 // Renders the stereo pair of the drogue at `pose` (no drogue if nullopt) in front of

@@ -73,8 +73,10 @@ struct Scenario {
   int skipped_frames = 0;            // file poses dropped because the drogue left an image
 };
 
-// Throws InputError for an unknown name (the message lists NamedScenarioNames()).
-Scenario MakeNamedScenario(const std::string& name, std::uint64_t seed = 1);
+// Builds a named scenario for `rig` (poses are fitted into its images). Throws InputError
+// for an unknown name (the message lists NamedScenarioNames()).
+Scenario MakeNamedScenario(const std::string& name, std::uint64_t seed = 1,
+                           const StereoRig& rig = PaperRig());
 std::vector<std::string> NamedScenarioNames();
 
 // Reads a scenario file (format above). Throws InputError naming the file and the key.

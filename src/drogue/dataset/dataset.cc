@@ -1,0 +1,139 @@
+#include "drogue/dataset/dataset.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <set>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "drogue/camera/calibration_io.h"
+#include "drogue/util/error.h"
+
+namespace drogue {
+namespace fs = std::filesystem;
+namespace {
+
+// Frame ids of the files NNNNNN.png in `dir` (other files are ignored).
+std::set<int> FrameIdsIn(const fs::path& dir) {
+  std::set<int> ids;
+  std::error_code error;
+  for (const auto& entry : fs::directory_iterator(dir, error)) {
+    const std::string name = entry.path().filename().string();
+    if (name.size() != 10 || name.substr(6) != ".png") continue;
+    if (!std::all_of(name.begin(), name.begin() + 6, [](char c) { return c >= '0' && c <= '9'; })) {
+      continue;
+    }
+    ids.insert(std::stoi(name.substr(0, 6)));
+  }
+  return ids;
+}
+
+void WritePng(const std::string& path, const cv::Mat& image, const StereoRig& rig) {
+  CheckInput(image.type() == CV_8UC1, path + ": image must be 8-bit gray (CV_8UC1)");
+  CheckImageSize(rig, image.size(), path);
+  bool ok = false;
+  try {
+    ok = cv::imwrite(path, image, {cv::IMWRITE_PNG_COMPRESSION, 1});
+  } catch (const cv::Exception&) {
+    ok = false;
+  }
+  CheckInput(ok, path + ": cannot write image");
+}
+
+}  // namespace
+
+std::string FramePath(const std::string& dir, const std::string& side, int id) {
+  char name[32];
+  std::snprintf(name, sizeof(name), "%06d.png", id);
+  return (fs::path(dir) / side / name).string();
+}
+
+DatasetWriter::DatasetWriter(const std::string& dir, const StereoRig& rig) : dir_(dir), rig_(rig) {
+  rig_.Check();
+  for (const char* sub : {"left", "right"}) {
+    std::error_code error;
+    fs::create_directories(fs::path(dir) / sub, error);
+    CheckInput(!error && fs::is_directory(fs::path(dir) / sub),
+               (fs::path(dir) / sub).string() + ": cannot create directory");
+  }
+  WriteStereoRig(rig_, (fs::path(dir) / "calib.yaml").string());
+}
+
+DatasetWriter::~DatasetWriter() {
+  try {
+    Finish();
+  } catch (const InputError&) {
+    // A destructor must not throw; call Finish() to see the error.
+  }
+}
+
+void DatasetWriter::Add(int frame, const cv::Mat& left, const cv::Mat& right,
+                        const std::optional<GroundTruthRow>& ground_truth) {
+  CheckInput(frame >= 0 && frame <= 999999, dir_ + ": frame id must be in [0, 999999]");
+  WritePng(FramePath(dir_, "left", frame), left, rig_);
+  WritePng(FramePath(dir_, "right", frame), right, rig_);
+  if (ground_truth) {
+    GroundTruthRow row = *ground_truth;
+    row.frame = frame;
+    rows_.push_back(row);
+  }
+}
+
+void DatasetWriter::Finish() {
+  if (finished_) return;
+  finished_ = true;
+  if (!rows_.empty()) WriteGroundTruth(rows_, (fs::path(dir_) / "groundtruth.csv").string());
+}
+
+Dataset Dataset::Open(const std::string& dir) {
+  CheckInput(fs::is_directory(dir), dir + ": dataset directory not found");
+  const std::string calib = (fs::path(dir) / "calib.yaml").string();
+  CheckInput(fs::exists(calib), calib + ": calibration file not found");
+  Dataset dataset;
+  dataset.dir_ = dir;
+  dataset.rig_ = ReadStereoRig(calib);
+  std::set<int> ids = FrameIdsIn(fs::path(dir) / "left");
+  ids.merge(FrameIdsIn(fs::path(dir) / "right"));
+  dataset.frame_ids_.assign(ids.begin(), ids.end());
+  const std::string truth = (fs::path(dir) / "groundtruth.csv").string();
+  if (fs::exists(truth)) dataset.ground_truth_ = ReadGroundTruth(truth);
+  return dataset;
+}
+
+Dataset::Frame Dataset::Load(int id) const {
+  Frame frame;
+  frame.id = id;
+  for (const auto& [side, image] : {std::pair{"left", &frame.left}, {"right", &frame.right}}) {
+    const std::string path = FramePath(dir_, side, id);
+    std::string error;
+    if (!fs::exists(path)) {
+      error = path + ": missing";
+    } else {
+      try {
+        *image = cv::imread(path, cv::IMREAD_GRAYSCALE);
+      } catch (const cv::Exception&) {
+        image->release();
+      }
+      if (image->empty()) {
+        error = path + ": unreadable or empty image";
+      } else if (image->size() != rig_.image_size) {
+        error = path + ": image is " + std::to_string(image->cols) + "x" +
+                std::to_string(image->rows) + ", calibration says " +
+                std::to_string(rig_.image_size.width) + "x" +
+                std::to_string(rig_.image_size.height);
+      }
+    }
+    if (!error.empty()) frame.error += (frame.error.empty() ? "" : "; ") + error;
+  }
+  return frame;
+}
+
+std::optional<GroundTruthRow> Dataset::GroundTruthFor(int id) const {
+  for (const GroundTruthRow& row : ground_truth_) {
+    if (row.frame == id) return row;
+  }
+  return std::nullopt;
+}
+
+}  // namespace drogue

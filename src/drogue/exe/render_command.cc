@@ -1,0 +1,128 @@
+// `drogue render`: renders a simulated stereo scenario into a dataset directory.
+#include <cstdio>
+#include <memory>
+#include <set>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "drogue/camera/calibration_io.h"
+#include "drogue/dataset/dataset.h"
+#include "drogue/exe/commands.h"
+#include "drogue/sim/scenario.h"
+#include "drogue/util/error.h"
+#include "drogue/util/progress.h"
+#include "drogue/util/timer.h"
+
+namespace drogue {
+namespace {
+
+struct RenderArgs {
+  std::string scenario;
+  std::string scenario_file;
+  std::string out;
+  std::string calib;
+  std::uint64_t seed = 1;
+  bool seed_given = false;
+};
+
+void RunRender(const RenderArgs& args) {
+  const Timer total;
+  Scenario scenario;
+  if (!args.scenario_file.empty()) {
+    scenario = LoadScenarioFile(args.scenario_file);
+    if (args.seed_given) scenario.seed = args.seed;
+    if (!args.calib.empty()) {
+      // The file's poses were checked against its own rig: check them again.
+      scenario.rig = ReadStereoRig(args.calib);
+      std::vector<ScenarioFrame> kept;
+      for (const ScenarioFrame& f : scenario.frames) {
+        if (!f.drogue_visible ||
+            ProjectDrogueBoxes(scenario.rig, scenario.model, f.pose).inside_images) {
+          kept.push_back(f);
+        } else {
+          ++scenario.skipped_frames;
+        }
+      }
+      scenario.frames = kept;
+    }
+  } else {
+    scenario = MakeNamedScenario(args.scenario, args.seed,
+                                 args.calib.empty() ? PaperRig() : ReadStereoRig(args.calib));
+  }
+  const int num_frames = static_cast<int>(scenario.frames.size());
+  CheckInput(num_frames > 0, "scenario " + scenario.name + " has no frame to render");
+
+  DatasetWriter writer(args.out, scenario.rig);
+  Progress progress("render " + scenario.name, num_frames);
+  double render_ms = 0;
+  std::set<std::string> notes;
+  for (int i = 0; i < num_frames; ++i) {
+    const Timer timer;
+    const StereoFrame frame = RenderScenarioFrame(scenario, i);
+    render_ms += timer.ElapsedMs();
+    writer.Add(i, frame.left, frame.right, frame.ground_truth);
+    if (notes.insert(frame.message).second) std::fprintf(stderr, "render: %s\n", frame.message.c_str());
+    progress.Update(i + 1);
+  }
+  writer.Finish();
+  progress.Finish();
+  const nlohmann::json summary = {
+      {"scenario", scenario.name},
+      {"out", args.out},
+      {"frames", num_frames},
+      {"skipped_frames", scenario.skipped_frames},
+      {"seed", scenario.seed},
+      {"image_size", {scenario.rig.image_size.width, scenario.rig.image_size.height}},
+      {"seconds_per_pair", render_ms / 1000 / num_frames},
+      {"seconds_total", total.ElapsedMs() / 1000},
+      {"backgrounds", std::vector<std::string>(notes.begin(), notes.end())}};
+  std::printf("%s\n", summary.dump().c_str());
+}
+
+}  // namespace
+
+void AddRenderCommand(CLI::App& app) {
+  auto args = std::make_shared<RenderArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "render",
+      "Render a simulated stereo scenario (ray-cast drogue, photo background, sensor noise) "
+      "into a dataset directory: OUT/calib.yaml, OUT/left/NNNNNN.png, OUT/right/NNNNNN.png, "
+      "OUT/groundtruth.csv (frame,u,v,X,Y,Z,ax,ay,az: the coupling center in raw left "
+      "pixels and in the left frame, mm, and the drogue axis). Prints a one-line JSON "
+      "summary on stdout, progress on stderr.");
+  std::string names;
+  for (const std::string& n : NamedScenarioNames()) names += (names.empty() ? "" : ", ") + n;
+  auto* scenario = cmd->add_option("--scenario", args->scenario, "Named scenario: " + names);
+  auto* file = cmd->add_option("--scenario-file", args->scenario_file,
+                               "Scenario YAML file (format in src/drogue/sim/scenario.h; example "
+                               "files in data/scenarios/)");
+  scenario->excludes(file);
+  file->excludes(scenario);
+  cmd->add_option("--out", args->out, "Output dataset directory (created)")->required();
+  cmd->add_option("--calib", args->calib,
+                  "Render with the rig of this canonical calibration file instead of the "
+                  "paper's rig (or the scenario file's)");
+  auto* seed = cmd->add_option("--seed", args->seed,
+                               "Seed of the noise and of random scenario choices (default 1; a "
+                               "scenario file's own seed otherwise)");
+  cmd->footer(
+      "Named scenarios (offsets from the rig axis, distance = rim plane z in mm):\n"
+      "  smoke             2 frames near 2000 mm\n"
+      "  paper-horizontal  X sweeps -200..200 mm at 3 (Y, distance), 33 frames\n"
+      "  paper-vertical    Y sweeps -400..400 mm at 3 (X, distance), 33 frames\n"
+      "  paper             the paper's 10 groups (5 horizontal, 5 vertical sweeps) at "
+      "1850..2150 mm, 100 frames\n"
+      "  offsets           X = 0, +-200, +-400 and Y = +-200, +-400 at 2000 mm, 9 frames\n"
+      "  hard              40 random frames: attitude +-15 deg, 1500..4000 mm, strong noise\n"
+      "  sequence          30 frames of smooth approach 3000 -> 1800 mm, for tracking\n"
+      "  negatives         20 background-only frames, for detector training");
+  cmd->callback([args, seed, scenario, file]() {
+    CheckInput(scenario->count() + file->count() == 1,
+               "render: give exactly one of --scenario NAME or --scenario-file FILE");
+    args->seed_given = seed->count() > 0;
+    RunRender(*args);
+  });
+}
+
+}  // namespace drogue

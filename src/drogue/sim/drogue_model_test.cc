@@ -1,0 +1,136 @@
+#include "drogue/sim/drogue_model.h"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "drogue/util/error.h"
+
+namespace drogue {
+namespace {
+
+constexpr double kTightMm = 1e-9;
+
+DrogueModel PlainModel() {
+  DrogueModel model;
+  model.texture_contrast = 0;
+  return model;
+}
+
+TEST(IntersectDrogue, RayAlongTheAxisHitsTheHoleAtTheCouplingFace) {
+  const DrogueModel model = PlainModel();
+  const DrogueHit hit = IntersectDrogue(model, {0, 0, -2000}, {0, 0, 1});
+  ASSERT_EQ(hit.surface, DrogueSurface::kCouplingFace);
+  EXPECT_NEAR(hit.distance_mm, 2000 + model.depth_mm, kTightMm);
+  EXPECT_NEAR(cv::norm(hit.point_in_drogue_mm - cv::Vec3d(0, 0, model.depth_mm)), 0, kTightMm);
+  EXPECT_NEAR(cv::norm(hit.normal_in_drogue - cv::Vec3d(0, 0, -1)), 0, kTightMm);
+  EXPECT_DOUBLE_EQ(hit.albedo, model.hole_albedo);
+}
+
+TEST(IntersectDrogue, RayToAFunnelPointHitsItWithTheConeNormal) {
+  const DrogueModel model = PlainModel();
+  // Half way down the funnel the radius is the mean of rim and throat radii.
+  const cv::Vec3d target(0, (model.RimRadiusMm() + model.ThroatRadiusMm()) / 2, model.depth_mm / 2);
+  const cv::Vec3d origin(30, -40, -1500);
+  const cv::Vec3d direction = cv::normalize(target - origin);
+  const DrogueHit hit = IntersectDrogue(model, origin, direction);
+  ASSERT_EQ(hit.surface, DrogueSurface::kFunnel);
+  EXPECT_NEAR(cv::norm(hit.point_in_drogue_mm - target), 0, 1e-9);
+  EXPECT_NEAR(hit.distance_mm, cv::norm(target - origin), 1e-9);
+  // The inner cone normal points towards the axis and out of the drogue (-z), unit length.
+  EXPECT_NEAR(cv::norm(hit.normal_in_drogue), 1, 1e-12);
+  EXPECT_LT(hit.normal_in_drogue[1], 0);
+  EXPECT_LT(hit.normal_in_drogue[2], 0);
+  const double slope = (model.RimRadiusMm() - model.ThroatRadiusMm()) / model.depth_mm;
+  EXPECT_NEAR(hit.normal_in_drogue[2] / hit.normal_in_drogue[1], slope, 1e-12);
+}
+
+TEST(IntersectDrogue, RimAnnulusIsHitAndTheOutsideIsMissed) {
+  const DrogueModel model = PlainModel();
+  const DrogueHit rim = IntersectDrogue(model, {110, 0, -100}, {0, 0, 1});
+  ASSERT_EQ(rim.surface, DrogueSurface::kRimAnnulus);
+  EXPECT_NEAR(rim.distance_mm, 100, kTightMm);
+  EXPECT_DOUBLE_EQ(rim.albedo, model.light_albedo);
+  EXPECT_EQ(IntersectDrogue(model, {model.OuterRadiusMm() + 1, 0, -100}, {0, 0, 1}).surface,
+            DrogueSurface::kNone);
+  // Pointing away from the drogue.
+  EXPECT_EQ(IntersectDrogue(model, {0, 0, -100}, {0, 0, -1}).surface, DrogueSurface::kNone);
+}
+
+TEST(IntersectDrogue, RayFromBehindSeesTheFunnelOutsideFirst) {
+  const DrogueModel model = PlainModel();
+  const DrogueHit hit = IntersectDrogue(model, {0, 80, 500}, cv::normalize(cv::Vec3d(0, 0, -1)));
+  ASSERT_EQ(hit.surface, DrogueSurface::kFunnel);
+  EXPECT_GT(hit.normal_in_drogue[2], 0);  // turned towards the origin behind the drogue
+}
+
+TEST(DrogueAlbedo, BandsAlternateAndStrutsAreDark) {
+  DrogueModel model = PlainModel();
+  model.num_struts = 0;
+  const double rim = model.RimRadiusMm(), k = (rim - model.ThroatRadiusMm()) / model.depth_mm;
+  for (int band = 0; band < model.num_bands; ++band) {
+    const double z = (band + 0.5) * model.depth_mm / model.num_bands;
+    const double albedo = DrogueAlbedo(model, DrogueSurface::kFunnel, {rim - k * z, 0, z});
+    EXPECT_DOUBLE_EQ(albedo, band % 2 == 0 ? model.light_albedo : model.dark_albedo) << band;
+  }
+  model.num_struts = 8;
+  const double a = CV_PI / 8;  // the first strut, half a spacing off the x axis
+  EXPECT_DOUBLE_EQ(DrogueAlbedo(model, DrogueSurface::kRimAnnulus, {110 * std::cos(a), 110 * std::sin(a), 0}),
+                   model.dark_albedo);
+  EXPECT_DOUBLE_EQ(DrogueAlbedo(model, DrogueSurface::kRimAnnulus, {110, 0, 0}), model.light_albedo);
+}
+
+TEST(DrogueAlbedo, TextureIsADeterministicFunctionOfThePointAndSeed) {
+  DrogueModel model;
+  const cv::Vec3d p(50.3, -20.7, 33.1);
+  const double a = DrogueAlbedo(model, DrogueSurface::kFunnel, p);
+  EXPECT_DOUBLE_EQ(a, DrogueAlbedo(model, DrogueSurface::kFunnel, p));
+  // Varies over a few mm: the texture ORB needs.
+  double min_albedo = 1, max_albedo = 0;
+  for (int i = 0; i < 50; ++i) {
+    const double v = DrogueAlbedo(model, DrogueSurface::kCouplingFace, {18 + 0.2 * i, 5, model.depth_mm});
+    min_albedo = std::min(min_albedo, v);
+    max_albedo = std::max(max_albedo, v);
+  }
+  EXPECT_GT(max_albedo - min_albedo, 0.05);
+  model.texture_seed = 2;
+  EXPECT_NE(a, DrogueAlbedo(model, DrogueSurface::kFunnel, p));
+}
+
+TEST(DroguePose, FacingPoseRotatesTheAxisAndPlacesTheCoupling) {
+  const DrogueModel model;
+  const DroguePose facing = FacingPose({10, 20, 2000});
+  EXPECT_NEAR(cv::norm(AxisInLeft(facing) - cv::Vec3d(0, 0, 1)), 0, 1e-15);
+  EXPECT_NEAR(cv::norm(cv::Vec3d(CouplingCenterInLeftMm(model, facing)) - cv::Vec3d(10, 20, 2120)), 0, 1e-12);
+  // Yaw turns about the camera y axis: +90 deg sends the axis to +x.
+  EXPECT_NEAR(cv::norm(AxisInLeft(FacingPose({0, 0, 0}, 90)) - cv::Vec3d(1, 0, 0)), 0, 1e-12);
+  // Pitch +90 deg about x sends +z to -y; roll alone leaves the axis.
+  EXPECT_NEAR(cv::norm(AxisInLeft(FacingPose({0, 0, 0}, 0, 90)) - cv::Vec3d(0, -1, 0)), 0, 1e-12);
+  EXPECT_NEAR(cv::norm(AxisInLeft(FacingPose({0, 0, 0}, 0, 0, 37)) - cv::Vec3d(0, 0, 1)), 0, 1e-12);
+  const DroguePose tilted = FacingPose({0, 0, 2000}, 15, -10, 30);
+  EXPECT_NEAR(cv::determinant(tilted.rotation_left_from_drogue), 1, 1e-12);
+  EXPECT_NEAR(cv::norm(cv::Vec3d(CouplingCenterInLeftMm(model, tilted)) -
+                       (cv::Vec3d(0, 0, 2000) + model.depth_mm * AxisInLeft(tilted))),
+              0, 1e-9);
+}
+
+TEST(DrogueModel, CheckRejectsImpossibleGeometry) {
+  DrogueModel model;
+  EXPECT_NO_THROW(model.Check());
+  model.throat_diameter_mm = 250;
+  EXPECT_THROW(model.Check(), InputError);
+  model = DrogueModel();
+  model.hole_diameter_mm = 70;
+  EXPECT_THROW(model.Check(), InputError);
+  model = DrogueModel();
+  model.light_albedo = 1.5;
+  try {
+    model.Check();
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("light_albedo"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace drogue

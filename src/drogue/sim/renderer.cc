@@ -1,0 +1,396 @@
+#include "drogue/sim/renderer.h"
+
+#include <algorithm>
+#include <cmath>
+#include <deque>
+#include <filesystem>
+#include <limits>
+#include <memory>
+#include <mutex>
+
+#include <opencv2/calib3d.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "drogue/util/error.h"
+
+#ifndef DROGUE_OPENCV_SAMPLES_DIR
+#define DROGUE_OPENCV_SAMPLES_DIR "/usr/share/doc/opencv-doc/examples/data"
+#endif
+
+namespace drogue {
+namespace {
+
+// Fixed-point iterations of cv::undistortPoints; far past convergence for plumb-bob lenses
+// of a few percent distortion (the residual is below 1e-9 px), cheap enough for a cache.
+const cv::TermCriteria kUndistortCriteria(cv::TermCriteria::COUNT, 10, 0);
+
+// A drogue point must be this far in front of a camera for its image box to be trusted, mm.
+constexpr double kMinDepthMm = 1;
+
+using Distortion = cv::Vec<double, 5>;
+
+// Normalized undistorted coordinates (Nx1 CV_64FC2) of raw pixel positions (Nx1 CV_64FC2).
+cv::Mat Undistort(const cv::Mat& pixels, const cv::Matx33d& K, const Distortion& D) {
+  cv::Mat normalized(pixels.size(), CV_64FC2);
+  constexpr int kChunk = 1 << 14;
+  const int num_chunks = (pixels.rows + kChunk - 1) / kChunk;
+  cv::parallel_for_(cv::Range(0, num_chunks), [&](const cv::Range& chunks) {
+    for (int c = chunks.start; c < chunks.end; ++c) {
+      const cv::Range rows(c * kChunk, std::min(pixels.rows, (c + 1) * kChunk));
+      cv::Mat out = normalized.rowRange(rows);
+      cv::undistortPoints(pixels.rowRange(rows), out, K, D, cv::noArray(), cv::noArray(),
+                          kUndistortCriteria);
+    }
+  });
+  return normalized;
+}
+
+// Refines normalized undistorted coordinates *x, *y of the raw pixel (u, v) by the
+// fixed-point iteration of cv::undistortPoints (plumb-bob model), from a close start.
+void RefineUndistorted(const cv::Matx33d& K, const Distortion& D, double u, double v, double* x,
+                       double* y) {
+  const double yd = (v - K(1, 2)) / K(1, 1);
+  const double xd = (u - K(0, 2) - K(0, 1) * yd) / K(0, 0);
+  for (int i = 0; i < 4; ++i) {
+    const double r2 = *x * *x + *y * *y;
+    const double radial = 1 + r2 * (D[0] + r2 * (D[1] + r2 * D[4]));
+    const double dx = 2 * D[2] * *x * *y + D[3] * (r2 + 2 * *x * *x);
+    const double dy = D[2] * (r2 + 2 * *y * *y) + 2 * D[3] * *x * *y;
+    *x = (xd - dx) / radial;
+    *y = (yd - dy) / radial;
+  }
+}
+
+// The normalized ray coordinates of every pixel center of one camera.
+struct PixelRays {
+  cv::Size size;
+  cv::Matx33d K;
+  Distortion D;
+  cv::Mat xy;  // size.height x size.width, CV_64FC2
+};
+
+std::shared_ptr<const PixelRays> CachedPixelRays(cv::Size size, const cv::Matx33d& K,
+                                                 const Distortion& D) {
+  static std::mutex mutex;
+  static std::deque<std::shared_ptr<const PixelRays>> cache;  // the last few cameras
+  std::lock_guard<std::mutex> lock(mutex);
+  for (const auto& rays : cache) {
+    if (rays->size == size && rays->K == K && rays->D == D) return rays;
+  }
+  auto rays = std::make_shared<PixelRays>();
+  rays->size = size;
+  rays->K = K;
+  rays->D = D;
+  cv::Mat pixels(size.area(), 1, CV_64FC2);
+  for (int v = 0; v < size.height; ++v) {
+    for (int u = 0; u < size.width; ++u) pixels.at<cv::Vec2d>(v * size.width + u) = {1.0 * u, 1.0 * v};
+  }
+  rays->xy = Undistort(pixels, K, D).reshape(2, size.height);
+  cache.push_back(rays);
+  if (cache.size() > 4) cache.pop_front();
+  return rays;
+}
+
+int Mirror(std::int64_t i, int n) {
+  std::int64_t m = i % (2 * static_cast<std::int64_t>(n));
+  if (m < 0) m += 2 * n;
+  return static_cast<int>(m < n ? m : 2 * n - 1 - m);
+}
+
+// Bilinear sample of the mirrored-tiled photo at plane point (x, y), mm.
+float SampleBackground(const Background& background, double x_mm, double y_mm) {
+  const cv::Mat& texture = background.texture;
+  const double u = (x_mm - background.offset_mm[0]) / background.mm_per_texel - 0.5;
+  const double v = (y_mm - background.offset_mm[1]) / background.mm_per_texel - 0.5;
+  const double fu = std::floor(u), fv = std::floor(v);
+  const double a = u - fu, b = v - fv;
+  const auto iu = static_cast<std::int64_t>(fu), iv = static_cast<std::int64_t>(fv);
+  const int u0 = Mirror(iu, texture.cols), u1 = Mirror(iu + 1, texture.cols);
+  const float* row0 = texture.ptr<float>(Mirror(iv, texture.rows));
+  const float* row1 = texture.ptr<float>(Mirror(iv + 1, texture.rows));
+  return static_cast<float>((1 - b) * ((1 - a) * row0[u0] + a * row0[u1]) +
+                            b * ((1 - a) * row1[u0] + a * row1[u1]));
+}
+
+// What one camera sees: its center and orientation, the drogue and the light.
+struct CameraScene {
+  cv::Vec3d center_in_left_mm;
+  cv::Matx33d left_from_camera;
+  const DrogueModel* model = nullptr;  // null: no drogue
+  cv::Matx33d drogue_from_left;
+  cv::Vec3d center_in_drogue_mm;
+  cv::Vec3d light_in_drogue;           // unit, towards the light
+  double ambient = 0, directional = 0;
+  const Background* background = nullptr;
+};
+
+// Radiance (gray levels) along the ray through normalized coordinates (x, y).
+float Trace(const CameraScene& scene, double x, double y, bool test_drogue) {
+  const cv::Vec3d d_left = scene.left_from_camera * cv::Vec3d(x, y, 1);
+  const double t_background =
+      d_left[2] > 0 ? (scene.background->distance_mm - scene.center_in_left_mm[2]) / d_left[2]
+                    : std::numeric_limits<double>::infinity();
+  if (test_drogue && scene.model != nullptr) {
+    const double length = cv::norm(d_left);
+    const DrogueHit hit = IntersectDrogue(*scene.model, scene.center_in_drogue_mm,
+                                          scene.drogue_from_left * (d_left / length));
+    if (hit.surface != DrogueSurface::kNone && hit.distance_mm < t_background * length) {
+      const double lambert = std::max(0.0, hit.normal_in_drogue.dot(scene.light_in_drogue));
+      return static_cast<float>(255 * hit.albedo * (scene.ambient + scene.directional * lambert));
+    }
+  }
+  if (!std::isfinite(t_background) || t_background < 0) return 0;
+  const cv::Vec3d p = scene.center_in_left_mm + t_background * d_left;
+  return SampleBackground(*scene.background, p[0], p[1]);
+}
+
+// Renders one camera. Pixels inside `box` test the drogue, with supersampling^2 rays each.
+cv::Mat RenderCamera(const CameraScene& scene, const PixelRays& rays, cv::Rect box,
+                     int supersampling) {
+  const cv::Size size = rays.size;
+  const int s = supersampling;
+  const int samples = s * s;
+  // Subpixel rays of the box: the bilinear interpolation of the pixel rays, refined to the
+  // exact inverse of the lens model (the start is within ~1e-7 of it, so a few iterations
+  // reach ~1e-15).
+  cv::Mat box_xy;
+  if (s > 1 && !box.empty()) {
+    box_xy.create(box.area() * samples, 1, CV_64FC2);
+    cv::parallel_for_(cv::Range(0, box.height), [&](const cv::Range& box_rows) {
+      for (int v = box_rows.start; v < box_rows.end; ++v) {
+        for (int u = 0; u < box.width; ++u) {
+          for (int j = 0; j < s; ++j) {
+            for (int i = 0; i < s; ++i) {
+              const double pu = box.x + u + (i + 0.5) / s - 0.5;
+              const double pv = box.y + v + (j + 0.5) / s - 0.5;
+              const int u0 = std::clamp(static_cast<int>(std::floor(pu)), 0, size.width - 2);
+              const int v0 = std::clamp(static_cast<int>(std::floor(pv)), 0, size.height - 2);
+              const double a = pu - u0, b = pv - v0;
+              const cv::Vec2d start =
+                  (1 - b) * ((1 - a) * rays.xy.at<cv::Vec2d>(v0, u0) +
+                             a * rays.xy.at<cv::Vec2d>(v0, u0 + 1)) +
+                  b * ((1 - a) * rays.xy.at<cv::Vec2d>(v0 + 1, u0) +
+                       a * rays.xy.at<cv::Vec2d>(v0 + 1, u0 + 1));
+              cv::Vec2d& xy = box_xy.at<cv::Vec2d>(((v * box.width) + u) * samples + j * s + i);
+              xy = start;
+              RefineUndistorted(rays.K, rays.D, pu, pv, &xy[0], &xy[1]);
+            }
+          }
+        }
+      }
+    });
+  }
+  cv::Mat radiance(size, CV_32FC1);
+  cv::parallel_for_(cv::Range(0, size.height), [&](const cv::Range& rows) {
+    for (int v = rows.start; v < rows.end; ++v) {
+      const cv::Vec2d* xy = rays.xy.ptr<cv::Vec2d>(v);
+      float* out = radiance.ptr<float>(v);
+      for (int u = 0; u < size.width; ++u) {
+        if (!box.contains({u, v})) {
+          out[u] = Trace(scene, xy[u][0], xy[u][1], false);
+        } else if (box_xy.empty()) {
+          out[u] = Trace(scene, xy[u][0], xy[u][1], true);
+        } else {
+          const cv::Vec2d* sample =
+              box_xy.ptr<cv::Vec2d>(((v - box.y) * box.width + (u - box.x)) * samples);
+          double sum = 0;
+          for (int k = 0; k < samples; ++k) sum += Trace(scene, sample[k][0], sample[k][1], true);
+          out[u] = static_cast<float>(sum / samples);
+        }
+      }
+    }
+  });
+  return radiance;
+}
+
+cv::Rect2d BoxOf(const std::vector<cv::Point2d>& pixels) {
+  double x0 = std::numeric_limits<double>::infinity(), y0 = x0, x1 = -x0, y1 = -x0;
+  for (const cv::Point2d& p : pixels) {
+    x0 = std::min(x0, p.x);
+    y0 = std::min(y0, p.y);
+    x1 = std::max(x1, p.x);
+    y1 = std::max(y1, p.y);
+  }
+  return {x0, y0, x1 - x0, y1 - y0};
+}
+
+bool Inside(const cv::Rect2d& box, cv::Size size, double margin_px) {
+  return box.x >= margin_px && box.y >= margin_px &&
+         box.x + box.width <= size.width - 1 - margin_px &&
+         box.y + box.height <= size.height - 1 - margin_px;
+}
+
+// The integer pixel box to test for the drogue: `box` grown by the margin, clipped to the
+// image; the whole image when the box cannot be trusted (drogue not in front of the camera).
+cv::Rect TestBox(const cv::Rect2d& box, bool in_front, double margin_px, cv::Size size) {
+  if (!in_front) return {0, 0, size.width, size.height};
+  const double x0 = std::max(0.0, std::floor(box.x - margin_px));
+  const double y0 = std::max(0.0, std::floor(box.y - margin_px));
+  const double x1 = std::min(size.width - 1.0, std::ceil(box.x + box.width + margin_px));
+  const double y1 = std::min(size.height - 1.0, std::ceil(box.y + box.height + margin_px));
+  if (x1 < x0 || y1 < y0) return {};
+  return {static_cast<int>(x0), static_cast<int>(y0), static_cast<int>(x1 - x0) + 1,
+          static_cast<int>(y1 - y0) + 1};
+}
+
+cv::Mat ProceduralTexture(std::uint64_t seed) {
+  constexpr int kSize = 512;
+  cv::RNG rng(seed);
+  cv::Mat texture = cv::Mat::zeros(kSize, kSize, CV_32F);
+  for (int cell = 64; cell >= 4; cell /= 2) {
+    cv::Mat coarse(kSize / cell, kSize / cell, CV_32F), fine;
+    rng.fill(coarse, cv::RNG::UNIFORM, 0.0, 1.0);
+    cv::resize(coarse, fine, texture.size(), 0, 0, cv::INTER_CUBIC);
+    texture += fine * (cell / 64.0);
+  }
+  for (int i = 0; i < 40; ++i) {
+    const cv::Point corner(rng.uniform(0, kSize), rng.uniform(0, kSize));
+    const cv::Size extent(rng.uniform(8, 96), rng.uniform(8, 96));
+    cv::rectangle(texture, cv::Rect(corner, extent), cv::Scalar(rng.uniform(0.0, 2.0)), cv::FILLED);
+  }
+  cv::normalize(texture, texture, 0, 255, cv::NORM_MINMAX);
+  return texture;
+}
+
+}  // namespace
+
+void BackgroundOptions::Check() const {
+  CheckInput(distance_mm > 0 && std::isfinite(distance_mm),
+             "background: distance_mm must be positive");
+  CheckInput(mm_per_texel > 0 && std::isfinite(mm_per_texel),
+             "background: mm_per_texel must be positive");
+  CheckInput(std::isfinite(offset_mm[0]) && std::isfinite(offset_mm[1]),
+             "background: offset_mm must be finite");
+  CheckInput(brightness > 0 && std::isfinite(brightness),
+             "background: brightness must be positive");
+}
+
+std::string OpenCvSamplesDir() { return DROGUE_OPENCV_SAMPLES_DIR; }
+
+const std::vector<std::string>& BackgroundImageCandidates() {
+  static const std::vector<std::string> names = {
+      "building.jpg", "home.jpg",  "stuff.jpg", "fruits.jpg",  "baboon.jpg",
+      "aero1.jpg",    "board.jpg", "graf1.png", "leuvenA.jpg", "messi5.jpg"};
+  return names;
+}
+
+Background MakeBackground(const BackgroundOptions& options) {
+  options.Check();
+  Background background;
+  background.distance_mm = options.distance_mm;
+  background.mm_per_texel = options.mm_per_texel;
+  background.offset_mm = options.offset_mm;
+  const std::string procedural = "procedural texture (seed " + std::to_string(options.seed) + ")";
+  if (!options.image.empty()) {
+    const std::string path = options.image.find('/') == std::string::npos
+                                 ? OpenCvSamplesDir() + "/" + options.image
+                                 : options.image;
+    const cv::Mat gray =
+        std::filesystem::exists(path) ? cv::imread(path, cv::IMREAD_GRAYSCALE) : cv::Mat();
+    if (!gray.empty()) {
+      gray.convertTo(background.texture, CV_32F, options.brightness);
+      background.message = "background " + path;
+      return background;
+    }
+    background.message = "background " + path + " not found: " + procedural;
+  } else {
+    background.message = "background " + procedural;
+  }
+  background.texture = ProceduralTexture(options.seed) * options.brightness;
+  return background;
+}
+
+void Lighting::Check() const {
+  CheckInput(std::isfinite(cv::norm(direction_to_light_in_left)) &&
+                 cv::norm(direction_to_light_in_left) > 0,
+             "lighting: direction_to_light must be a finite non-zero vector");
+  CheckInput(directional >= 0 && std::isfinite(directional), "lighting: directional must be >= 0");
+  CheckInput(ambient >= 0 && std::isfinite(ambient), "lighting: ambient must be >= 0");
+}
+
+void RenderOptions::Check() const {
+  CheckInput(supersampling >= 1 && supersampling <= 16,
+             "render: supersampling must be in [1, 16]");
+  CheckInput(box_margin_px >= 0 && std::isfinite(box_margin_px),
+             "render: box_margin_px must be >= 0");
+}
+
+DrogueBoxes ProjectDrogueBoxes(const StereoRig& rig, const DrogueModel& model,
+                               const DroguePose& pose, double margin_px) {
+  const std::vector<cv::Point3d> outline = OutlinePointsInLeftMm(model, pose);
+  DrogueBoxes boxes;
+  boxes.left_px = BoxOf(ProjectToLeft(rig, outline));
+  boxes.right_px = BoxOf(ProjectToRight(rig, outline));
+  bool in_front = true;
+  for (const cv::Point3d& p : outline) {
+    const cv::Vec3d in_right = rig.R * cv::Vec3d(p) + rig.T_mm;
+    in_front = in_front && p.z > kMinDepthMm && in_right[2] > kMinDepthMm;
+  }
+  boxes.inside_images = in_front && Inside(boxes.left_px, rig.image_size, margin_px) &&
+                        Inside(boxes.right_px, rig.image_size, margin_px);
+  return boxes;
+}
+
+StereoFrame RenderStereo(const RenderOptions& options, const StereoRig& rig,
+                         const DrogueModel& model, const std::optional<DroguePose>& pose,
+                         const Background& background, const Lighting& lighting) {
+  options.Check();
+  rig.Check();
+  model.Check();
+  lighting.Check();
+  CheckInput(!background.texture.empty() && background.texture.type() == CV_32FC1,
+             "render: background texture must be a non-empty CV_32FC1 image");
+
+  StereoFrame frame;
+  frame.message = background.message;
+  CameraScene left, right;
+  left.center_in_left_mm = {0, 0, 0};
+  left.left_from_camera = cv::Matx33d::eye();
+  left.background = &background;
+  right = left;
+  right.center_in_left_mm = rig.RightCenterInLeftMm();
+  right.left_from_camera = rig.R.t();
+  cv::Rect box_left, box_right;
+  // Only a box fully in front of the camera may be supersampled; otherwise one ray a pixel.
+  bool in_front_left = true, in_front_right = true;
+  if (pose) {
+    const DrogueBoxes boxes = ProjectDrogueBoxes(rig, model, *pose);
+    frame.box_left_px = boxes.left_px;
+    frame.box_right_px = boxes.right_px;
+    frame.inside_images = boxes.inside_images;
+    for (const cv::Point3d& p : OutlinePointsInLeftMm(model, *pose, 36)) {
+      in_front_left = in_front_left && p.z > kMinDepthMm;
+      in_front_right = in_front_right && (rig.R * cv::Vec3d(p) + rig.T_mm)[2] > kMinDepthMm;
+    }
+    box_left = TestBox(boxes.left_px, in_front_left, options.box_margin_px, rig.image_size);
+    box_right = TestBox(boxes.right_px, in_front_right, options.box_margin_px, rig.image_size);
+
+    const cv::Matx33d drogue_from_left = pose->rotation_left_from_drogue.t();
+    const cv::Vec3d light = cv::normalize(lighting.direction_to_light_in_left);
+    for (CameraScene* scene : {&left, &right}) {
+      scene->model = &model;
+      scene->drogue_from_left = drogue_from_left;
+      scene->center_in_drogue_mm =
+          drogue_from_left * (scene->center_in_left_mm - pose->rim_center_in_left_mm);
+      scene->light_in_drogue = drogue_from_left * light;
+      scene->ambient = lighting.ambient;
+      scene->directional = lighting.directional;
+    }
+
+    GroundTruthRow truth;
+    truth.center_in_left_mm = CouplingCenterInLeftMm(model, *pose);
+    truth.center_px = ProjectToLeft(rig, {truth.center_in_left_mm})[0];
+    truth.axis_in_left = AxisInLeft(*pose);
+    frame.ground_truth = truth;
+  }
+  frame.left_radiance = RenderCamera(left, *CachedPixelRays(rig.image_size, rig.K1, rig.D1),
+                                     box_left, in_front_left ? options.supersampling : 1);
+  frame.right_radiance = RenderCamera(right, *CachedPixelRays(rig.image_size, rig.K2, rig.D2),
+                                      box_right, in_front_right ? options.supersampling : 1);
+  frame.left_radiance.convertTo(frame.left, CV_8U);
+  frame.right_radiance.convertTo(frame.right, CV_8U);
+  return frame;
+}
+
+}  // namespace drogue

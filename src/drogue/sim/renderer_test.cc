@@ -1,0 +1,238 @@
+#include "drogue/sim/renderer.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <gtest/gtest.h>
+#include <opencv2/calib3d.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "drogue/util/error.h"
+
+namespace drogue {
+namespace {
+
+// The centroid of the hole's darkness against the projected coupling center, px. The image
+// of a circle's center is not the center of its image ellipse: for the 30 mm hole at 2 m,
+// seen up to ~10 deg off axis, the two differ by f (r/Z)^2 tan(angle) < 0.03 px; anti-aliasing
+// on the 4x4 subpixel grid adds < 0.01 px.
+constexpr double kHoleCentroidTolerancePx = 0.05;
+
+// The paper's rig scaled to 640x480 (same field of view and distortion), for fast renders.
+StereoRig SmallRig() {
+  StereoRig rig = PaperRig();
+  const double scale = 640.0 / rig.image_size.width;
+  rig.image_size = cv::Size(640, 480);
+  for (cv::Matx33d* K : {&rig.K1, &rig.K2}) {
+    (*K)(0, 0) *= scale;
+    (*K)(1, 1) *= scale;
+    (*K)(0, 2) = (rig.image_size.width - 1) / 2.0;
+    (*K)(1, 2) = (rig.image_size.height - 1) / 2.0;
+  }
+  return rig;
+}
+
+DrogueModel UntexturedModel() {
+  DrogueModel model;
+  model.texture_contrast = 0;
+  return model;
+}
+
+Background PlainBackground() {
+  BackgroundOptions options;
+  options.image = "";
+  return MakeBackground(options);
+}
+
+// Darkness-weighted centroid of the hole in `radiance` near `guess`: weight 1 inside the
+// hole, 0 on the (uniform, untextured) coupling face, fractional on anti-aliased edges.
+cv::Point2d HoleCentroid(const cv::Mat& radiance, cv::Point2d guess, double hole_radius_px) {
+  const double window = 1.6 * hole_radius_px;
+  std::vector<float> ring;
+  float hole_level = 255;
+  for (int v = static_cast<int>(guess.y - window); v <= guess.y + window; ++v) {
+    for (int u = static_cast<int>(guess.x - window); u <= guess.x + window; ++u) {
+      const double r = std::hypot(u - guess.x, v - guess.y);
+      const float value = radiance.at<float>(v, u);
+      if (r > 1.3 * hole_radius_px && r < window) ring.push_back(value);
+      if (r < window) hole_level = std::min(hole_level, value);
+    }
+  }
+  std::nth_element(ring.begin(), ring.begin() + ring.size() / 2, ring.end());
+  const float face_level = ring[ring.size() / 2];
+  double sum = 0, su = 0, sv = 0;
+  for (int v = static_cast<int>(guess.y - window); v <= guess.y + window; ++v) {
+    for (int u = static_cast<int>(guess.x - window); u <= guess.x + window; ++u) {
+      if (std::hypot(u - guess.x, v - guess.y) >= window) continue;
+      const double w = std::clamp((face_level - radiance.at<float>(v, u)) / (face_level - hole_level), 0.0f, 1.0f);
+      sum += w;
+      su += w * u;
+      sv += w * v;
+    }
+  }
+  return {su / sum, sv / sum};
+}
+
+double HoleRadiusPx(const StereoRig& rig, const DrogueModel& model, const cv::Point3d& center) {
+  return rig.K1(0, 0) * model.hole_diameter_mm / 2 / center.z;
+}
+
+TEST(RenderStereo, FullSizeFrontalRenderPutsTheHoleOnTheProjectedCenter) {
+  const StereoRig rig = PaperRig();
+  const DrogueModel model = UntexturedModel();
+  const StereoFrame frame = RenderStereo(RenderOptions{}, rig, model, FacingPose({0, 0, 2000}),
+                                         PlainBackground());
+  ASSERT_EQ(frame.left.size(), rig.image_size);
+  ASSERT_EQ(frame.left.type(), CV_8UC1);
+  ASSERT_TRUE(frame.ground_truth.has_value());
+  EXPECT_TRUE(frame.inside_images);
+  const GroundTruthRow& truth = *frame.ground_truth;
+  // On the optical axis the coupling center projects onto the principal point.
+  EXPECT_NEAR(truth.center_px.x, rig.K1(0, 2), 1e-9);
+  EXPECT_NEAR(truth.center_px.y, rig.K1(1, 2), 1e-9);
+  const double radius = HoleRadiusPx(rig, model, truth.center_in_left_mm);
+  const cv::Point2d left = HoleCentroid(frame.left_radiance, truth.center_px, radius);
+  EXPECT_NEAR(left.x, truth.center_px.x, kHoleCentroidTolerancePx);
+  EXPECT_NEAR(left.y, truth.center_px.y, kHoleCentroidTolerancePx);
+  // The right camera sees the coupling 234 mm off its axis (about 6 deg).
+  const cv::Point2d right_truth = ProjectToRight(rig, {truth.center_in_left_mm})[0];
+  const cv::Point2d right = HoleCentroid(frame.right_radiance, right_truth, radius);
+  EXPECT_NEAR(right.x, right_truth.x, kHoleCentroidTolerancePx);
+  EXPECT_NEAR(right.y, right_truth.y, kHoleCentroidTolerancePx);
+  // The 8-bit images are the rounded radiance.
+  cv::Mat rounded;
+  frame.left_radiance.convertTo(rounded, CV_8U);
+  EXPECT_EQ(cv::norm(rounded, frame.left, cv::NORM_INF), 0);
+}
+
+TEST(RenderStereo, OffCenterTiltedRenderPutsTheHoleOnTheProjectedCenter) {
+  const StereoRig rig = SmallRig();
+  const DrogueModel model = UntexturedModel();
+  RenderOptions options;
+  options.supersampling = 8;  // the hole is only ~14 px wide at this scale
+  const StereoFrame frame = RenderStereo(options, rig, model, FacingPose({250, -180, 1900}, 8, -5),
+                                         PlainBackground());
+  ASSERT_TRUE(frame.ground_truth.has_value());
+  const GroundTruthRow& truth = *frame.ground_truth;
+  const double radius = HoleRadiusPx(rig, model, truth.center_in_left_mm);
+  const cv::Point2d left = HoleCentroid(frame.left_radiance, truth.center_px, radius);
+  EXPECT_NEAR(left.x, truth.center_px.x, kHoleCentroidTolerancePx);
+  EXPECT_NEAR(left.y, truth.center_px.y, kHoleCentroidTolerancePx);
+  const cv::Point2d right_truth = ProjectToRight(rig, {truth.center_in_left_mm})[0];
+  const cv::Point2d right = HoleCentroid(frame.right_radiance, right_truth, radius);
+  EXPECT_NEAR(right.x, right_truth.x, kHoleCentroidTolerancePx);
+  EXPECT_NEAR(right.y, right_truth.y, kHoleCentroidTolerancePx);
+}
+
+TEST(RenderStereo, GroundTruthIsTheProjectionOfTheCouplingCenter) {
+  const StereoRig rig = SmallRig();
+  const DrogueModel model;
+  const DroguePose pose = FacingPose({-120, 60, 2100}, -7, 4, 20);
+  const StereoFrame frame = RenderStereo(RenderOptions{}, rig, model, pose, PlainBackground());
+  ASSERT_TRUE(frame.ground_truth.has_value());
+  const GroundTruthRow& truth = *frame.ground_truth;
+  const cv::Vec3d expected =
+      pose.rotation_left_from_drogue * cv::Vec3d(0, 0, model.depth_mm) + pose.rim_center_in_left_mm;
+  EXPECT_NEAR(cv::norm(cv::Vec3d(truth.center_in_left_mm) - expected), 0, 1e-9);
+  EXPECT_NEAR(cv::norm(truth.axis_in_left - pose.rotation_left_from_drogue.col(2)), 0, 1e-12);
+  std::vector<cv::Point2d> projected;
+  cv::projectPoints(std::vector<cv::Point3d>{truth.center_in_left_mm}, cv::Vec3d(0, 0, 0),
+                    cv::Vec3d(0, 0, 0), rig.K1, rig.D1, projected);
+  EXPECT_NEAR(truth.center_px.x, projected[0].x, 1e-3);
+  EXPECT_NEAR(truth.center_px.y, projected[0].y, 1e-3);
+}
+
+TEST(RenderStereo, TriangulatingTheGroundTruthProjectionsRecoversTheCenter) {
+  const StereoRig rig = PaperRig();
+  for (const DroguePose& pose : {FacingPose({0, 0, 2000}), FacingPose({-300, 250, 1850}, 10, 5),
+                                 FacingPose({350, -300, 3500})}) {
+    const cv::Point3d center = CouplingCenterInLeftMm(DrogueModel{}, pose);
+    const cv::Point2d left_px = ProjectToLeft(rig, {center})[0];
+    const cv::Point2d right_px = ProjectToRight(rig, {center})[0];
+    std::vector<cv::Point2d> left_n, right_n;
+    cv::undistortPoints(std::vector<cv::Point2d>{left_px}, left_n, rig.K1, rig.D1, cv::noArray(),
+                        cv::noArray(), cv::TermCriteria(cv::TermCriteria::COUNT, 20, 0));
+    cv::undistortPoints(std::vector<cv::Point2d>{right_px}, right_n, rig.K2, rig.D2, cv::noArray(),
+                        cv::noArray(), cv::TermCriteria(cv::TermCriteria::COUNT, 20, 0));
+    cv::Matx34d P1 = cv::Matx34d::eye(), P2;
+    for (int r = 0; r < 3; ++r) {
+      for (int c = 0; c < 3; ++c) P2(r, c) = rig.R(r, c);
+      P2(r, 3) = rig.T_mm[r];
+    }
+    cv::Mat homogeneous;
+    cv::triangulatePoints(P1, P2, cv::Mat(left_n).reshape(1, 2), cv::Mat(right_n).reshape(1, 2), homogeneous);
+    homogeneous.convertTo(homogeneous, CV_64F);
+    const cv::Point3d point(homogeneous.at<double>(0) / homogeneous.at<double>(3),
+                            homogeneous.at<double>(1) / homogeneous.at<double>(3),
+                            homogeneous.at<double>(2) / homogeneous.at<double>(3));
+    EXPECT_NEAR(cv::norm(point - center), 0, 0.01) << center;
+  }
+}
+
+TEST(RenderStereo, BoxBoundsWhereTheDrogueChangesTheImage) {
+  const StereoRig rig = SmallRig();
+  const DrogueModel model;
+  // A uniform background, so that supersampling it changes nothing.
+  Background background;
+  background.texture = cv::Mat(8, 8, CV_32FC1, cv::Scalar(128));
+  const DroguePose pose = FacingPose({100, 50, 2000}, 12, -6);
+  const StereoFrame with = RenderStereo(RenderOptions{}, rig, model, pose, background);
+  const StereoFrame without = RenderStereo(RenderOptions{}, rig, model, std::nullopt, background);
+  EXPECT_FALSE(without.ground_truth.has_value());
+  EXPECT_TRUE(without.box_left_px.empty());
+  for (const auto& [a, b, box] : {std::tuple{with.left_radiance, without.left_radiance, with.box_left_px},
+                                  {with.right_radiance, without.right_radiance, with.box_right_px}}) {
+    cv::Mat changed;
+    cv::compare(cv::abs(a - b), 0.5, changed, cv::CMP_GT);
+    const cv::Rect bound = cv::boundingRect(changed);
+    // Pixels that the outline passes through are partly covered, hence the 1 px slack.
+    EXPECT_NEAR(bound.x, box.x, 1.0);
+    EXPECT_NEAR(bound.y, box.y, 1.0);
+    EXPECT_NEAR(bound.x + bound.width - 1, box.x + box.width, 1.0);
+    EXPECT_NEAR(bound.y + bound.height - 1, box.y + box.height, 1.0);
+  }
+}
+
+TEST(RenderStereo, DrogueBehindTheCameraRendersWithoutCrashing) {
+  const StereoRig rig = SmallRig();
+  const StereoFrame frame = RenderStereo(RenderOptions{}, rig, DrogueModel{}, FacingPose({0, 0, -50}),
+                                         PlainBackground());
+  EXPECT_FALSE(frame.inside_images);
+  EXPECT_EQ(frame.left.size(), rig.image_size);
+  EXPECT_FALSE(ProjectDrogueBoxes(rig, DrogueModel{}, FacingPose({0, 0, -50})).inside_images);
+  EXPECT_FALSE(ProjectDrogueBoxes(rig, DrogueModel{}, FacingPose({900, 0, 2000})).inside_images);
+}
+
+TEST(MakeBackground, MissingPhotoFallsBackToASeededProceduralTexture) {
+  BackgroundOptions options;
+  options.image = "no_such_photo.jpg";
+  const Background a = MakeBackground(options);
+  EXPECT_NE(a.message.find("not found"), std::string::npos) << a.message;
+  EXPECT_EQ(a.texture.type(), CV_32FC1);
+  EXPECT_EQ(cv::norm(a.texture, MakeBackground(options).texture, cv::NORM_INF), 0);
+  options.seed = 2;
+  EXPECT_GT(cv::norm(a.texture, MakeBackground(options).texture, cv::NORM_L1), 0);
+}
+
+TEST(MakeBackground, LoadsAnOpenCvSamplePhotoWhenPresent) {
+  BackgroundOptions options;
+  options.image = "building.jpg";
+  const Background background = MakeBackground(options);
+  if (background.message.find("not found") != std::string::npos) GTEST_SKIP() << background.message;
+  EXPECT_EQ(background.texture.size(), cv::Size(868, 600));
+}
+
+TEST(RenderOptions, CheckRejectsBadValues) {
+  RenderOptions options;
+  options.supersampling = 0;
+  EXPECT_THROW(options.Check(), InputError);
+  Lighting lighting;
+  lighting.direction_to_light_in_left = {0, 0, 0};
+  EXPECT_THROW(lighting.Check(), InputError);
+  BackgroundOptions background;
+  background.mm_per_texel = 0;
+  EXPECT_THROW(background.Check(), InputError);
+}
+
+}  // namespace
+}  // namespace drogue

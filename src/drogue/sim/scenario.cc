@@ -1,0 +1,384 @@
+#include "drogue/sim/scenario.h"
+
+#include <cmath>
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <random>
+
+#include "drogue/camera/calibration_io.h"
+#include "drogue/util/error.h"
+
+namespace drogue {
+namespace {
+
+// Least distance between the drogue's outline and an image border, px.
+constexpr double kInsideMarginPx = 2;
+
+std::vector<double> Sweep(double from, double to, int steps) {
+  std::vector<double> values;
+  for (int i = 0; i < steps; ++i) values.push_back(steps == 1 ? from : from + (to - from) * i / (steps - 1));
+  return values;
+}
+
+// Builds the frames of a named scenario. Offsets (dx, dy) are from the rig axis.
+class Builder {
+ public:
+  Builder(Scenario* scenario, ScenarioFrame defaults) : s_(scenario), defaults_(std::move(defaults)) {}
+
+  // Adds a frame, pulling the offset towards the rig axis until the drogue fits.
+  ScenarioFrame& Add(double dx, double dy, double distance_mm, double yaw_deg = 0,
+                     double pitch_deg = 0, double roll_deg = 0) {
+    const cv::Vec3d axis = s_->rig.RightCenterInLeftMm() / 2;
+    for (int percent = 100; percent >= 0; --percent) {
+      const double f = percent / 100.0;
+      const DroguePose pose = FacingPose({axis[0] + f * dx, axis[1] + f * dy, distance_mm},
+                                         yaw_deg, pitch_deg, roll_deg);
+      if (ProjectDrogueBoxes(s_->rig, s_->model, pose, kInsideMarginPx).inside_images) {
+        ScenarioFrame frame = defaults_;
+        frame.pose = pose;
+        s_->frames.push_back(frame);
+        return s_->frames.back();
+      }
+    }
+    throw InputError("scenario " + s_->name + ": the drogue does not fit into the images at " +
+                     std::to_string(distance_mm) + " mm");
+  }
+  ScenarioFrame& AddNegative() {
+    ScenarioFrame frame = defaults_;
+    frame.drogue_visible = false;
+    s_->frames.push_back(frame);
+    return s_->frames.back();
+  }
+
+ private:
+  Scenario* s_;
+  ScenarioFrame defaults_;
+};
+
+double Uniform(std::mt19937_64& rng, double low, double high) {
+  return std::uniform_real_distribution<double>(low, high)(rng);
+}
+
+BackgroundOptions RandomBackground(std::mt19937_64& rng) {
+  const auto& names = BackgroundImageCandidates();
+  BackgroundOptions background;
+  background.image = names[std::uniform_int_distribution<std::size_t>(0, names.size() - 1)(rng)];
+  background.mm_per_texel = Uniform(rng, 2.5, 8);
+  background.offset_mm = {Uniform(rng, -3000, 0), Uniform(rng, -3000, 0)};
+  background.distance_mm = Uniform(rng, 5000, 9000);
+  background.brightness = Uniform(rng, 0.5, 1.0);
+  background.seed = rng();
+  return background;
+}
+
+void MakePaperSweeps(Builder& b, bool horizontal, const std::vector<double>& distances,
+                     const std::vector<double>& cross_offsets, int steps) {
+  for (std::size_t g = 0; g < distances.size(); ++g) {
+    for (double offset : horizontal ? Sweep(-200, 200, steps) : Sweep(-400, 400, steps)) {
+      if (horizontal) {
+        b.Add(offset, cross_offsets[g], distances[g]);
+      } else {
+        b.Add(cross_offsets[g], offset, distances[g]);
+      }
+    }
+  }
+}
+
+const std::map<std::string, std::function<void(Builder&, std::mt19937_64&)>>& NamedBuilders() {
+  static const std::map<std::string, std::function<void(Builder&, std::mt19937_64&)>> builders = {
+      {"smoke",
+       [](Builder& b, std::mt19937_64&) {
+         b.Add(80, -60, 2000);
+         b.Add(-120, 90, 1950);
+       }},
+      {"paper-horizontal",
+       [](Builder& b, std::mt19937_64&) {
+         MakePaperSweeps(b, true, {2000, 1900, 2100}, {0, -200, 200}, 11);
+       }},
+      {"paper-vertical",
+       [](Builder& b, std::mt19937_64&) {
+         MakePaperSweeps(b, false, {2000, 1900, 2100}, {0, -100, 100}, 11);
+       }},
+      {"paper",
+       [](Builder& b, std::mt19937_64&) {
+         MakePaperSweeps(b, true, {1850, 1920, 1990, 2060, 2130}, {0, -150, 150, -300, 300}, 10);
+         MakePaperSweeps(b, false, {1870, 1940, 2010, 2080, 2150}, {0, -100, 100, -200, 200}, 10);
+       }},
+      {"offsets",
+       [](Builder& b, std::mt19937_64&) {
+         for (double x : {0, -200, 200, -400, 400}) b.Add(x, 0, 2000);
+         for (double y : {-200, 200, -400, 400}) b.Add(0, y, 2000);
+       }},
+      {"hard",
+       [](Builder& b, std::mt19937_64& rng) {
+         for (int i = 0; i < 40; ++i) {
+           const double distance = Uniform(rng, 1500, 4000);
+           const double dx = Uniform(rng, -400, 400), dy = Uniform(rng, -350, 350);
+           const double yaw = Uniform(rng, -15, 15), pitch = Uniform(rng, -15, 15);
+           ScenarioFrame& f = b.Add(dx, dy, distance, yaw, pitch, Uniform(rng, 0, 360));
+           f.sensor.blur_sigma_px = Uniform(rng, 0.6, 1.5);
+           f.sensor.read_noise_gray = Uniform(rng, 2, 5);
+           f.sensor.shot_noise_gray = Uniform(rng, 0.05, 0.15);
+           f.sensor.gain_left = Uniform(rng, 0.85, 1.15);
+           f.sensor.gain_right = f.sensor.gain_left * Uniform(rng, 0.9, 1.1);
+           f.lighting.direction_to_light_in_left = {Uniform(rng, -1, 1), Uniform(rng, -1, 1), -1};
+           f.lighting.directional = Uniform(rng, 0.3, 1.0);
+           f.lighting.ambient = Uniform(rng, 0.15, 0.5);
+           f.background = RandomBackground(rng);
+         }
+       }},
+      {"sequence",
+       [](Builder& b, std::mt19937_64&) {
+         constexpr int kFrames = 30;
+         for (int i = 0; i < kFrames; ++i) {
+           const double t = static_cast<double>(i) / (kFrames - 1);
+           b.Add(150 * std::sin(2 * CV_PI * t), 80 * std::sin(CV_PI * t), 3000 - 1200 * t,
+                 4 * std::sin(2 * CV_PI * t), 3 * std::cos(2 * CV_PI * t), 10 * t);
+         }
+       }},
+      {"negatives",
+       [](Builder& b, std::mt19937_64& rng) {
+         for (int i = 0; i < 20; ++i) b.AddNegative().background = RandomBackground(rng);
+       }},
+  };
+  return builders;
+}
+
+// Reading of scenario files: every error names the file and the key.
+class FileReader {
+ public:
+  explicit FileReader(std::string path) : path_(std::move(path)) {}
+
+  [[noreturn]] void Fail(const std::string& key, const std::string& problem) const {
+    throw InputError(path_ + ": key '" + key + "' " + problem);
+  }
+  const cv::FileNode& Required(const cv::FileNode& node, const std::string& key) const {
+    if (node.empty() || node.isNone()) Fail(key, "is missing");
+    return node;
+  }
+  double Number(const cv::FileNode& node, const std::string& key) const {
+    Required(node, key);
+    if (!node.isReal() && !node.isInt()) Fail(key, "must be a number");
+    return static_cast<double>(node);
+  }
+  template <typename T>
+  void Optional(const cv::FileNode& parent, const char* name, const std::string& prefix,
+                T* value) const {
+    const cv::FileNode node = parent[name];
+    if (node.empty() || node.isNone()) return;
+    const double number = Number(node, prefix + name);
+    if constexpr (std::is_same_v<T, bool>) {
+      *value = number != 0;
+    } else {
+      *value = static_cast<T>(number);
+    }
+  }
+  template <int N>
+  cv::Vec<double, N> Vector(const cv::FileNode& node, const std::string& key) const {
+    Required(node, key);
+    if (!node.isSeq() || static_cast<int>(node.size()) != N) {
+      Fail(key, "must be a list of " + std::to_string(N) + " numbers");
+    }
+    cv::Vec<double, N> v;
+    for (int i = 0; i < N; ++i) v[i] = Number(node[i], key + "[" + std::to_string(i) + "]");
+    return v;
+  }
+  template <int N>
+  void OptionalVector(const cv::FileNode& parent, const char* name, const std::string& prefix,
+                      cv::Vec<double, N>* value) const {
+    const cv::FileNode node = parent[name];
+    if (!node.empty() && !node.isNone()) *value = Vector<N>(node, prefix + name);
+  }
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+};
+
+void ReadModel(const FileReader& r, const cv::FileNode& n, DrogueModel* m) {
+  const std::string p = "model.";
+  r.Optional(n, "rim_diameter_mm", p, &m->rim_diameter_mm);
+  r.Optional(n, "throat_diameter_mm", p, &m->throat_diameter_mm);
+  r.Optional(n, "depth_mm", p, &m->depth_mm);
+  r.Optional(n, "hole_diameter_mm", p, &m->hole_diameter_mm);
+  r.Optional(n, "rim_annulus_width_mm", p, &m->rim_annulus_width_mm);
+  r.Optional(n, "num_bands", p, &m->num_bands);
+  r.Optional(n, "num_struts", p, &m->num_struts);
+  r.Optional(n, "strut_width_mm", p, &m->strut_width_mm);
+  r.Optional(n, "light_albedo", p, &m->light_albedo);
+  r.Optional(n, "dark_albedo", p, &m->dark_albedo);
+  r.Optional(n, "face_albedo", p, &m->face_albedo);
+  r.Optional(n, "hole_albedo", p, &m->hole_albedo);
+  r.Optional(n, "texture_contrast", p, &m->texture_contrast);
+  r.Optional(n, "texture_cell_mm", p, &m->texture_cell_mm);
+  r.Optional(n, "texture_seed", p, &m->texture_seed);
+}
+
+void ReadSensor(const FileReader& r, const cv::FileNode& n, SensorOptions* s) {
+  const std::string p = "sensor.";
+  r.Optional(n, "enabled", p, &s->enabled);
+  r.Optional(n, "blur_sigma_px", p, &s->blur_sigma_px);
+  r.Optional(n, "gain_left", p, &s->gain_left);
+  r.Optional(n, "gain_right", p, &s->gain_right);
+  r.Optional(n, "read_noise_gray", p, &s->read_noise_gray);
+  r.Optional(n, "shot_noise_gray", p, &s->shot_noise_gray);
+}
+
+void ReadLighting(const FileReader& r, const cv::FileNode& n, Lighting* l) {
+  const std::string p = "lighting.";
+  r.OptionalVector<3>(n, "direction_to_light", p, &l->direction_to_light_in_left);
+  r.Optional(n, "directional", p, &l->directional);
+  r.Optional(n, "ambient", p, &l->ambient);
+}
+
+void ReadBackground(const FileReader& r, const cv::FileNode& n, BackgroundOptions* b) {
+  const std::string p = "background.";
+  const cv::FileNode image = n["image"];
+  if (!image.empty() && !image.isNone()) {
+    if (!image.isString()) r.Fail(p + "image", "must be a string");
+    b->image = static_cast<std::string>(image);
+  }
+  r.Optional(n, "distance_mm", p, &b->distance_mm);
+  r.Optional(n, "mm_per_texel", p, &b->mm_per_texel);
+  r.OptionalVector<2>(n, "offset_mm", p, &b->offset_mm);
+  r.Optional(n, "brightness", p, &b->brightness);
+  r.Optional(n, "seed", p, &b->seed);
+}
+
+// Adds the frame unless the drogue would leave an image.
+void AddFilePose(Scenario* s, const ScenarioFrame& defaults, const DroguePose& pose, bool visible) {
+  ScenarioFrame frame = defaults;
+  frame.pose = pose;
+  frame.drogue_visible = visible;
+  if (visible && !ProjectDrogueBoxes(s->rig, s->model, pose, kInsideMarginPx).inside_images) {
+    ++s->skipped_frames;
+    return;
+  }
+  s->frames.push_back(frame);
+}
+
+}  // namespace
+
+std::vector<std::string> NamedScenarioNames() {
+  std::vector<std::string> names;
+  for (const auto& [name, builder] : NamedBuilders()) names.push_back(name);
+  return names;
+}
+
+Scenario MakeNamedScenario(const std::string& name, std::uint64_t seed, const StereoRig& rig) {
+  const auto it = NamedBuilders().find(name);
+  if (it == NamedBuilders().end()) {
+    std::string known;
+    for (const std::string& n : NamedScenarioNames()) known += (known.empty() ? "" : ", ") + n;
+    throw InputError("unknown scenario '" + name + "' (known: " + known + ")");
+  }
+  rig.Check();
+  Scenario scenario;
+  scenario.name = name;
+  scenario.rig = rig;
+  scenario.seed = seed;
+  std::mt19937_64 rng(seed);
+  ScenarioFrame defaults;
+  defaults.background = RandomBackground(rng);
+  defaults.background.distance_mm = 6000;
+  defaults.background.brightness = 0.8;
+  Builder builder(&scenario, defaults);
+  it->second(builder, rng);
+  return scenario;
+}
+
+Scenario LoadScenarioFile(const std::string& path) {
+  const FileReader r(path);
+  cv::FileStorage fs;
+  try {
+    fs.open(path, cv::FileStorage::READ);
+  } catch (const cv::Exception& e) {
+    throw InputError(path + ": cannot parse scenario file: " + e.err);
+  }
+  CheckInput(fs.isOpened(), path + ": cannot read scenario file");
+  const cv::FileNode root = fs.root();
+  Scenario s;
+  s.name = std::filesystem::path(path).stem().string();
+  try {
+    const cv::FileNode name = root["name"];
+    if (!name.empty() && !name.isNone()) s.name = static_cast<std::string>(name);
+    r.Optional(root, "seed", "", &s.seed);
+    const cv::FileNode calibration = root["calibration"];
+    if (!calibration.empty() && !calibration.isNone()) {
+      if (!calibration.isString()) r.Fail("calibration", "must be a file name");
+      const std::filesystem::path file = static_cast<std::string>(calibration);
+      s.rig = ReadStereoRig(
+          (file.is_absolute() ? file : std::filesystem::path(path).parent_path() / file).string());
+    }
+    ReadModel(r, root["model"], &s.model);
+    r.Optional(root["render"], "supersampling", "render.", &s.render.supersampling);
+    r.Optional(root["render"], "box_margin_px", "render.", &s.render.box_margin_px);
+    ScenarioFrame defaults;
+    ReadSensor(r, root["sensor"], &defaults.sensor);
+    ReadLighting(r, root["lighting"], &defaults.lighting);
+    ReadBackground(r, root["background"], &defaults.background);
+    try {
+      s.model.Check();
+      s.render.Check();
+      defaults.sensor.Check();
+      defaults.lighting.Check();
+      defaults.background.Check();
+    } catch (const InputError& e) {
+      throw InputError(path + ": " + e.what());
+    }
+
+    const cv::FileNode poses = root["poses"];
+    const cv::FileNode sweep = root["sweep"];
+    const bool has_poses = !poses.empty() && !poses.isNone();
+    const bool has_sweep = !sweep.empty() && !sweep.isNone();
+    if (has_poses == has_sweep) r.Fail("poses", "or 'sweep' (exactly one of them) is required");
+    if (has_poses) {
+      if (!poses.isSeq()) r.Fail("poses", "must be a list");
+      for (int i = 0; i < static_cast<int>(poses.size()); ++i) {
+        const cv::FileNode p = poses[i];
+        const std::string prefix = "poses[" + std::to_string(i) + "].";
+        double yaw = 0, pitch = 0, roll = 0;
+        bool visible = true;
+        r.Optional(p, "yaw_deg", prefix, &yaw);
+        r.Optional(p, "pitch_deg", prefix, &pitch);
+        r.Optional(p, "roll_deg", prefix, &roll);
+        r.Optional(p, "visible", prefix, &visible);
+        AddFilePose(&s, defaults,
+                    FacingPose(r.Vector<3>(p["position_mm"], prefix + "position_mm"), yaw, pitch, roll),
+                    visible);
+      }
+    } else {
+      const cv::Vec3d start = r.Vector<3>(sweep["start_mm"], "sweep.start_mm");
+      const cv::Vec3d end = r.Vector<3>(sweep["end_mm"], "sweep.end_mm");
+      const double steps = r.Number(sweep["steps"], "sweep.steps");
+      if (steps < 1 || steps != std::floor(steps)) r.Fail("sweep.steps", "must be a positive integer");
+      double yaw = 0, pitch = 0, roll = 0;
+      r.Optional(sweep, "yaw_deg", "sweep.", &yaw);
+      r.Optional(sweep, "pitch_deg", "sweep.", &pitch);
+      r.Optional(sweep, "roll_deg", "sweep.", &roll);
+      for (double f : Sweep(0, 1, static_cast<int>(steps))) {
+        AddFilePose(&s, defaults, FacingPose(start + f * (end - start), yaw, pitch, roll), true);
+      }
+    }
+  } catch (const cv::Exception& e) {
+    throw InputError(path + ": " + e.err);
+  }
+  return s;
+}
+
+StereoFrame RenderScenarioFrame(const Scenario& scenario, int index) {
+  CheckInput(index >= 0 && index < static_cast<int>(scenario.frames.size()),
+             "scenario " + scenario.name + ": no frame " + std::to_string(index));
+  const ScenarioFrame& f = scenario.frames[index];
+  StereoFrame frame = RenderStereo(
+      scenario.render, scenario.rig, scenario.model,
+      f.drogue_visible ? std::optional<DroguePose>(f.pose) : std::nullopt,
+      MakeBackground(f.background), f.lighting);
+  frame.left = ApplySensor(f.sensor, frame.left_radiance, Camera::kLeft, scenario.seed, index);
+  frame.right = ApplySensor(f.sensor, frame.right_radiance, Camera::kRight, scenario.seed, index);
+  if (frame.ground_truth) frame.ground_truth->frame = index;
+  return frame;
+}
+
+}  // namespace drogue
