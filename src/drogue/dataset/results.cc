@@ -1,6 +1,7 @@
 #include "drogue/dataset/results.h"
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 
@@ -174,7 +175,8 @@ void ResultsWriter::Write(const FrameResult& result) {
 
 std::vector<FrameResult> ReadResults(const std::string& path, ReadReport* report) {
   std::ifstream in(path);
-  CheckInput(in.good(), path + ": cannot open results file");
+  CheckInput(in.good() && !std::filesystem::is_directory(path),
+             path + ": cannot open results file");
   std::vector<FrameResult> results;
   std::string line;
   for (int line_number = 1; std::getline(in, line); ++line_number) {
@@ -188,6 +190,7 @@ std::vector<FrameResult> ReadResults(const std::string& path, ReadReport* report
       report->malformed.push_back({line_number, e.what()});
     }
   }
+  CheckInput(!in.bad(), path + ": read error");
   return results;
 }
 

@@ -155,6 +155,7 @@ TEST(ResultsFile, MissingOrUnwritablePathThrowsNamingIt) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find(missing), std::string::npos);
   }
+  EXPECT_THROW(ReadResults(std::filesystem::temp_directory_path().string(), nullptr), InputError);
   EXPECT_THROW(ResultsWriter("/nonexistent_dir_for_drogue/x.jsonl"), InputError);
 }
 
