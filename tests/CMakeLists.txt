@@ -6,3 +6,19 @@ if(TARGET test_e2e_eval_cli)
   target_compile_definitions(test_e2e_eval_cli PRIVATE DROGUE_EXE="$<TARGET_FILE:drogue>"
     DROGUE_EVAL_TESTDATA_DIR="${PROJECT_SOURCE_DIR}/src/drogue/eval/testdata")
 endif()
+
+# drogue match on OpenCV's Aloe sample pair (skipped without opencv-doc) and a missing file.
+drogue_add_test(e2e match_cli SRCS match_cli_test.cc DEPS nlohmann_json::nlohmann_json)
+if(TARGET test_e2e_match_cli)
+  add_dependencies(test_e2e_match_cli drogue)
+  target_compile_definitions(test_e2e_match_cli PRIVATE DROGUE_EXE="$<TARGET_FILE:drogue>")
+endif()
+
+# drogue calib convert|show on the paper's Bouguet fixture and a bad file; drogue calibrate on
+# OpenCV's sample chessboard pairs (skipped without opencv-doc).
+drogue_add_test(e2e calib_cli SRCS calib_cli_test.cc DEPS nlohmann_json::nlohmann_json)
+if(TARGET test_e2e_calib_cli)
+  add_dependencies(test_e2e_calib_cli drogue)
+  target_compile_definitions(test_e2e_calib_cli PRIVATE DROGUE_EXE="$<TARGET_FILE:drogue>"
+    DROGUE_CAMERA_TESTDATA_DIR="${PROJECT_SOURCE_DIR}/src/drogue/camera/testdata")
+endif()

@@ -322,7 +322,8 @@ cv::Size ParseImageSize(const std::string& text, const std::string& what) {
   const bool parsed = static_cast<bool>(in >> width >> x >> height) && (x == 'x' || x == 'X') &&
                       (in >> std::ws).eof();
   CheckInput(parsed && width > 0 && height > 0,
-             what + ": expected WxH with positive integers (e.g. 1936x1456), got '" + text + "'");
+             what + ": expected two positive integers as AxB (e.g. 1936x1456, 9x6), got '" +
+                 text + "'");
   return cv::Size(width, height);
 }
 

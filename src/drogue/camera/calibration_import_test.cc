@@ -279,8 +279,9 @@ TEST(LoadAnyCalibration, UnknownOrMismatchedFilesThrowInputErrorNamingTheFile) {
             std::string::npos);
   const std::string missing = dir.Path("missing.yaml");
   EXPECT_NE(InputErrorOf([&] { LoadAnyCalibration(missing); }).find(missing), std::string::npos);
-  WriteStereoRig(PaperRig(), dir.Path("calib.yaml"));
-  EXPECT_NE(InputErrorOf([&] { LoadAnyCalibration(dir.Path("calib.yaml"), "", cv::Size(640, 480)); })
+  const std::string canonical = dir.Path("calib.yaml");
+  WriteStereoRig(PaperRig(), canonical);
+  EXPECT_NE(InputErrorOf([&] { LoadAnyCalibration(canonical, "", cv::Size(640, 480)); })
                 .find("but the calibration is for 1936x1456"),
             std::string::npos);
 }

@@ -2,9 +2,13 @@ add_executable(drogue
   main.cc
   render_command.cc
   eval_command.cc
+  locate_command.cc
+  locate_flags.cc
   match_command.cc
+  track_command.cc
+  calib_command.cc
 )
 target_link_libraries(drogue PRIVATE
-  drogue_util drogue_camera drogue_sim drogue_dataset drogue_eval drogue_match
+  drogue_util drogue_camera drogue_sim drogue_dataset drogue_eval drogue_match drogue_pipeline
   CLI11::CLI11 nlohmann_json::nlohmann_json)
 drogue_set_warnings(drogue)

@@ -11,6 +11,16 @@ namespace drogue {
 void AddEvalCommand(CLI::App& app);
 // `drogue match IMG1 IMG2 [--rectified] [--features N] [--no-gms] [--min/max-disparity D]`.
 void AddMatchCommand(CLI::App& app);
+// `drogue locate --calib C --left L --right R --box x,y,w,h [--method M] [--debug DIR]`.
+void AddLocateCommand(CLI::App& app);
+// `drogue track DIR [--box-from-groundtruth] [--method M] [--out FILE.jsonl]`.
+void AddTrackCommand(CLI::App& app);
+// `drogue calib convert IN [--extrinsics F] [--image-size WxH] --out OUT` and `calib show FILE`.
+void AddCalibCommand(CLI::App& app);
+// `drogue calibrate --left 'GLOB' --right 'GLOB' --board COLSxROWS --square MM --out FILE`.
+void AddCalibrateCommand(CLI::App& app);
+// `drogue train-detector --out MODEL [--seed N]` / `--evaluate-only [--model M]`.
+void AddTrainDetectorCommand(CLI::App& app);
 // `drogue render --scenario NAME | --scenario-file F.yaml --out DIR [--seed N] [--calib C]`.
 void AddRenderCommand(CLI::App& app);
 

@@ -18,7 +18,11 @@ int main(int argc, char** argv) {
   // The table of subcommands, one line each.
   const std::vector<void (*)(CLI::App&)> commands = {
       drogue::AddEvalCommand,
+      drogue::AddLocateCommand,
       drogue::AddMatchCommand,
+      drogue::AddTrackCommand,
+      drogue::AddCalibCommand,
+      drogue::AddCalibrateCommand,
       drogue::AddRenderCommand,
   };
   for (auto add : commands) add(app);
