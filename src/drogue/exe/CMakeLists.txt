@@ -7,8 +7,10 @@ add_executable(drogue
   match_command.cc
   track_command.cc
   calib_command.cc
+  train_detector_command.cc
 )
 target_link_libraries(drogue PRIVATE
   drogue_util drogue_camera drogue_sim drogue_dataset drogue_eval drogue_match drogue_pipeline
+  drogue_detect drogue_track
   CLI11::CLI11 nlohmann_json::nlohmann_json)
 drogue_set_warnings(drogue)

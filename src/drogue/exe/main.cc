@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
       drogue::AddCalibCommand,
       drogue::AddCalibrateCommand,
       drogue::AddRenderCommand,
+      drogue::AddTrainDetectorCommand,
   };
   for (auto add : commands) add(app);
   try {

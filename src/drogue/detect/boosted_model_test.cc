@@ -1,0 +1,112 @@
+#include "drogue/detect/boosted_model.h"
+
+#include <cstdio>
+
+#include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
+
+#include "drogue/detect/channel_features.h"
+#include "drogue/detect/training.h"
+#include "drogue/util/error.h"
+
+namespace drogue {
+namespace {
+
+// A noise image with, if `ring`, a dark/bright ring of outer radius `radius_px` at the
+// center: drogue-like positives against noise and stripe negatives.
+cv::Mat SyntheticWindowImage(cv::RNG& rng, bool ring, double radius_px) {
+  cv::Mat image(128, 128, CV_8UC1);
+  rng.fill(image, cv::RNG::UNIFORM, 60, 190);
+  cv::GaussianBlur(image, image, {0, 0}, 2);
+  const cv::Point center(64, 64);
+  if (ring) {
+    cv::circle(image, center, cvRound(radius_px), 30, cv::FILLED, cv::LINE_AA);
+    cv::circle(image, center, cvRound(0.75 * radius_px), 220, cv::FILLED, cv::LINE_AA);
+    cv::circle(image, center, cvRound(0.3 * radius_px), 60, cv::FILLED, cv::LINE_AA);
+  } else if (rng.uniform(0, 2) == 0) {
+    for (int x = rng.uniform(0, 10); x < 128; x += rng.uniform(6, 20)) {
+      cv::line(image, {x, 0}, {x + rng.uniform(-40, 40), 127}, rng.uniform(0, 255), 3);
+    }
+  }
+  return image;
+}
+
+cv::Mat SyntheticSamples(std::uint64_t seed, bool ring, int count) {
+  cv::RNG rng(seed);
+  cv::Mat rows(count, kNumFeatures, CV_32F);
+  for (int i = 0; i < count; ++i) {
+    const double radius = rng.uniform(14.0, 30.0);
+    const cv::Mat image = SyntheticWindowImage(rng, ring, radius);
+    CropWindowFeatures(image, {64 + rng.uniform(-1.0, 1.0), 64 + rng.uniform(-1.0, 1.0)},
+                       2 * radius, rng.uniform(0, 2) == 1, rows.ptr<float>(i));
+  }
+  return rows;
+}
+
+TEST(ChannelFeatures, CropAtLevelOneMatchesTheWholeImageChannels) {
+  cv::RNG rng(5);
+  const cv::Mat image = SyntheticWindowImage(rng, true, 12);
+  std::vector<float> from_scan(kNumFeatures), from_crop(kNumFeatures);
+  WindowFeatures(ComputeChannels(image), 48, 40, from_scan.data());
+  // Window (48, 40) holds the object square of side kObjectPx centered at (64, 56).
+  CropWindowFeatures(image, {64, 56}, kObjectPx, false, from_crop.data());
+  for (int f = 0; f < kNumFeatures; ++f) EXPECT_NEAR(from_scan[f], from_crop[f], 1e-5) << f;
+}
+
+TEST(BoostedModel, SeparatesHeldOutRingsFromBackgroundAndIsDeterministic) {
+  BoostTrainingOptions options;
+  options.num_trees = 40;
+  const cv::Mat positives = SyntheticSamples(1, true, 300);
+  const cv::Mat negatives = SyntheticSamples(2, false, 900);
+  const BoostedModel model = TrainBoostedModel(options, positives, negatives);
+  ASSERT_EQ(model.trees.size(), 40u);
+  ASSERT_EQ(model.rejection_thresholds.size(), 40u);
+
+  constexpr double kMinAccuracy = 0.97;
+  const std::vector<float> pos = ScoreRows(model, SyntheticSamples(3, true, 200));
+  const std::vector<float> neg = ScoreRows(model, SyntheticSamples(4, false, 200));
+  int correct = 0;
+  for (float s : pos) correct += s > 0;
+  for (float s : neg) correct += s <= 0;
+  EXPECT_GE(correct, kMinAccuracy * 400);
+
+  // The soft cascade keeps at least cascade_recall of the training positives.
+  int kept = 0;
+  for (int r = 0; r < positives.rows; ++r) {
+    float score = 0;
+    kept += model.Score([&](int f) { return positives.at<float>(r, f); }, &score);
+  }
+  EXPECT_GE(kept, options.cascade_recall * positives.rows - 1);
+
+  const BoostedModel again = TrainBoostedModel(options, positives, negatives);
+  EXPECT_EQ(ScoreRows(again, negatives), ScoreRows(model, negatives));
+  EXPECT_EQ(again.rejection_thresholds, model.rejection_thresholds);
+}
+
+TEST(BoostedModel, SurvivesAWriteReadRoundTripAndRejectsBadFiles) {
+  BoostTrainingOptions options;
+  options.num_trees = 10;
+  const cv::Mat positives = SyntheticSamples(1, true, 100);
+  const cv::Mat negatives = SyntheticSamples(2, false, 200);
+  const BoostedModel model = TrainBoostedModel(options, positives, negatives);
+  const std::string path = testing::TempDir() + "/boost_model.yaml.gz";
+  WriteBoostedModel(model, path);
+  const BoostedModel read = ReadBoostedModel(path);
+  EXPECT_EQ(ScoreRows(read, negatives), ScoreRows(model, negatives));
+  EXPECT_EQ(read.rejection_thresholds, model.rejection_thresholds);
+  std::remove(path.c_str());
+
+  EXPECT_THROW(ReadBoostedModel(testing::TempDir() + "/missing.yaml"), InputError);
+  const std::string bad = testing::TempDir() + "/bad_model.yaml";
+  std::FILE* file = std::fopen(bad.c_str(), "w");
+  std::fputs("%YAML:1.0\nnum_features: 3\n", file);
+  std::fclose(file);
+  EXPECT_THROW(ReadBoostedModel(bad), InputError);
+  std::remove(bad.c_str());
+  EXPECT_THROW(TrainBoostedModel(options, cv::Mat(), negatives), InputError);
+  options.num_trees = 0;
+  EXPECT_THROW(TrainBoostedModel(options, positives, negatives), InputError);
+}
+
+}  // namespace
+}  // namespace drogue

@@ -1,0 +1,140 @@
+#include "drogue/detect/detector.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <opencv2/imgproc.hpp>
+
+#include "drogue/detect/channel_features.h"
+#include "drogue/util/error.h"
+
+namespace drogue {
+namespace {
+
+class BoostedDetector : public Detector {
+ public:
+  explicit BoostedDetector(const DetectorOptions& options)
+      : options_(options),
+        model_(ReadBoostedModel(options.model_path.empty() ? DefaultDetectorModelPath()
+                                                           : options.model_path)) {}
+
+  DetectionResult Detect(const cv::Mat& left_gray_full) const override {
+    CheckInput(!left_gray_full.empty() && left_gray_full.type() == CV_8UC1,
+               "Detect: the image must be a non-empty 8-bit gray image");
+    DetectionResult result;
+    const cv::Mat reduced = ReduceForDetection(left_gray_full, options_.resize_scale);
+    std::vector<Detection> windows =
+        ScanImage(model_, options_, reduced, &result.windows_scanned);
+    for (Detection& window : windows) {
+      const cv::Rect2d& b = window.box_full_px;
+      const double s = options_.resize_scale;
+      window.box_full_px = {b.x * s, b.y * s, b.width * s, b.height * s};
+    }
+    result.detections =
+        SuppressNonMaxima(std::move(windows), options_.nms_iou, options_.max_detections);
+    result.success = !result.detections.empty();
+    result.message = result.success ? "ok" : "no window passed score_threshold";
+    return result;
+  }
+
+ private:
+  DetectorOptions options_;
+  BoostedModel model_;
+};
+
+}  // namespace
+
+void DetectorOptions::Check() const {
+  CheckInput(resize_scale >= 1, "DetectorOptions.resize_scale must be >= 1");
+  CheckInput(min_box_px > 0, "DetectorOptions.min_box_px must be > 0");
+  CheckInput(max_box_px >= min_box_px, "DetectorOptions.max_box_px must be >= min_box_px");
+  CheckInput(scale_step > 1, "DetectorOptions.scale_step must be > 1");
+  CheckInput(stride_px >= 1, "DetectorOptions.stride_px must be >= 1");
+  CheckInput(nms_iou > 0 && nms_iou <= 1, "DetectorOptions.nms_iou must be in (0, 1]");
+  CheckInput(max_detections >= 1, "DetectorOptions.max_detections must be >= 1");
+}
+
+std::unique_ptr<Detector> CreateDetector(const DetectorOptions& options) {
+  options.Check();
+  return std::make_unique<BoostedDetector>(options);
+}
+
+std::string DefaultDetectorModelPath() {
+  return std::string(DROGUE_DATA_DIR) + "/detector/drogue_boost.yaml.gz";
+}
+
+cv::Mat ReduceForDetection(const cv::Mat& gray_full, int resize_scale) {
+  const cv::Size reduced(gray_full.cols / resize_scale, gray_full.rows / resize_scale);
+  CheckInput(reduced.area() > 0, "ReduceForDetection: image smaller than resize_scale");
+  if (resize_scale == 1) return gray_full;
+  cv::Mat out;
+  cv::resize(gray_full(cv::Rect(0, 0, reduced.width * resize_scale,
+                                reduced.height * resize_scale)),
+             out, reduced, 0, 0, cv::INTER_AREA);
+  return out;
+}
+
+std::vector<Detection> ScanImage(const BoostedModel& model, const DetectorOptions& options,
+                                 const cv::Mat& gray, int* windows_scanned) {
+  options.Check();
+  CheckInput(!gray.empty() && gray.type() == CV_8UC1,
+             "ScanImage: the image must be a non-empty 8-bit gray image");
+  constexpr int kMarginPx = (kWindowPx - kObjectPx) / 2;
+  std::vector<Detection> detections;
+  int scanned = 0;
+  // Level factor f: one level pixel is f pixels of `gray`; the object is kObjectPx * f.
+  const double s = options.resize_scale;
+  for (double f = options.min_box_px / (s * kObjectPx); f * kObjectPx * s <= options.max_box_px;
+       f *= options.scale_step) {
+    const cv::Size level_size(cvRound(gray.cols / f), cvRound(gray.rows / f));
+    if (level_size.width < kWindowPx || level_size.height < kWindowPx) break;
+    cv::Mat level;
+    cv::resize(gray, level, level_size, 0, 0, f > 1 ? cv::INTER_AREA : cv::INTER_LINEAR);
+    const double fx = static_cast<double>(gray.cols) / level_size.width;
+    const double fy = static_cast<double>(gray.rows) / level_size.height;
+    const std::vector<cv::Mat> channels = ComputeChannels(level);
+    const int stride = static_cast<int>(channels[0].step1());
+    const FeatureLayout layout = MakeFeatureLayout(stride);
+    std::vector<const float*> planes;
+    for (const cv::Mat& channel : channels) planes.push_back(channel.ptr<float>());
+    for (int y0 = 0; y0 + kWindowPx <= level_size.height; y0 += options.stride_px) {
+      for (int x0 = 0; x0 + kWindowPx <= level_size.width; x0 += options.stride_px) {
+        ++scanned;
+        const int base = y0 * stride + x0;
+        const auto feature = [&](int f_index) {
+          return planes[layout.channel[f_index]][base + layout.offset[f_index]];
+        };
+        float score = 0;
+        if (!model.Score(feature, &score) || score < options.score_threshold) continue;
+        detections.push_back({cv::Rect2d((x0 + kMarginPx) * fx, (y0 + kMarginPx) * fy,
+                                         kObjectPx * fx, kObjectPx * fy),
+                              score});
+      }
+    }
+  }
+  if (windows_scanned) *windows_scanned = scanned;
+  return detections;
+}
+
+double IntersectionOverUnion(const cv::Rect2d& a, const cv::Rect2d& b) {
+  const double intersection = (a & b).area();
+  const double union_area = a.area() + b.area() - intersection;
+  return union_area > 0 ? intersection / union_area : 0;
+}
+
+std::vector<Detection> SuppressNonMaxima(std::vector<Detection> detections, double iou,
+                                         int max_count) {
+  std::stable_sort(detections.begin(), detections.end(),
+                   [](const Detection& a, const Detection& b) { return a.score > b.score; });
+  std::vector<Detection> kept;
+  for (const Detection& candidate : detections) {
+    if (static_cast<int>(kept.size()) >= max_count) break;
+    const bool overlaps = std::any_of(kept.begin(), kept.end(), [&](const Detection& k) {
+      return IntersectionOverUnion(k.box_full_px, candidate.box_full_px) > iou;
+    });
+    if (!overlaps) kept.push_back(candidate);
+  }
+  return kept;
+}
+
+}  // namespace drogue

@@ -1,0 +1,92 @@
+// The drogue detector of stage 1 (paper, section 2.1): a boosted (AdaBoost-family)
+// classifier over a sliding window, run when the tracker has no target.
+//
+// Why this detector. The paper only says "Adaboost". OpenCV offers two boosted detectors:
+// xobjdetect's WBDetector (WaldBoost on aggregated channel features) and cv::ml::Boost as a
+// plain classifier. WBDetector trains from directories of fixed 24×24 crops and negative
+// images, fixes its own window scan and thresholds, and gives no control over the pyramid,
+// determinism or the speed of training. We build the same kind of detector from parts we
+// control: aggregated channel features (channel_features.h, the features WaldBoost uses),
+// cv::ml::Boost (Real AdaBoost, depth-2 trees) turned into a soft cascade
+// (boosted_model.h), and our own scan: a pyramid of the reduced image in which a square
+// window slides with a stride of `stride_px`; its central kObjectPx square is the drogue's
+// outline box (the drogue seen roughly frontally is a circle, so a square window over the
+// rim fits). Windows scoring >= score_threshold are kept, then non-maximum suppression.
+//
+// Image sizes (eq. 1, track/resize.h): the detector runs on the left image reduced by
+// resize_scale, averaged over resize_scale² blocks; with no box known yet the processed
+// region is the whole image, whose width (1936 px) gives 4. Boxes come back in full-
+// resolution pixels (cv::Rect2d, x/y = left/top edge indices).
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "drogue/detect/boosted_model.h"
+
+namespace drogue {
+
+struct DetectorOptions {
+  // The trained model; "" = the committed one (DefaultDetectorModelPath()).
+  std::string model_path;
+  int resize_scale = 4;          // reduction of the image before the scan (eq. 1), factor
+  double min_box_px = 120;       // smallest outline box side searched, full px (≈ 5.6 m)
+  double max_box_px = 900;       // largest outline box side searched, full px (≈ 0.75 m)
+  double scale_step = 1.1892;    // size ratio of consecutive pyramid levels (2^(1/4))
+  int stride_px = 2;             // window step, pyramid-level px
+  double score_threshold = 0;    // boosted score a window needs (0 = boosting decision)
+  double nms_iou = 0.3;          // a box overlapping a better one above this IoU is dropped
+  int max_detections = 10;       // detections returned at most, count
+
+  void Check() const;
+};
+
+struct Detection {
+  cv::Rect2d box_full_px;        // the drogue's outline box, square
+  double score = 0;              // boosted score (higher is more drogue-like)
+};
+
+struct DetectionResult {
+  bool success = false;          // some window passed score_threshold
+  std::string message;
+  std::vector<Detection> detections;  // after NMS, best first
+  int windows_scanned = 0;
+};
+
+class Detector {
+ public:
+  virtual ~Detector() = default;
+  // Detects drogues in the left gray (CV_8UC1) full-resolution image. Throws InputError for
+  // an empty or non-gray image.
+  virtual DetectionResult Detect(const cv::Mat& left_gray_full) const = 0;
+};
+
+// The boosted detector with `options.model_path` (or the committed model). Throws
+// InputError for bad options or an unreadable model.
+std::unique_ptr<Detector> CreateDetector(const DetectorOptions& options);
+
+// DROGUE_DATA_DIR/detector/drogue_boost.yaml.gz (the committed model).
+std::string DefaultDetectorModelPath();
+
+// Every window of the (already reduced) gray image that passes score_threshold, boxes in
+// that image's pixels, before NMS; `windows_scanned` counts the windows tried. Used by the
+// detector and by training to mine hard negatives.
+std::vector<Detection> ScanImage(const BoostedModel& model, const DetectorOptions& options,
+                                 const cv::Mat& gray, int* windows_scanned = nullptr);
+
+// Greedy non-maximum suppression: sorts by score and drops boxes whose IoU with a kept one
+// exceeds iou; at most max_count boxes.
+std::vector<Detection> SuppressNonMaxima(std::vector<Detection> detections, double iou,
+                                         int max_count);
+
+double IntersectionOverUnion(const cv::Rect2d& a, const cv::Rect2d& b);
+
+// The image reduced by resize_scale as the detector sees it (cropped to a multiple of the
+// scale, INTER_AREA): the same as ReduceImage of track/resize.h, which sits below this
+// module in the layers.
+cv::Mat ReduceForDetection(const cv::Mat& gray_full, int resize_scale);
+
+}  // namespace drogue

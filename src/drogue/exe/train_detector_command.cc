@@ -1,0 +1,172 @@
+// `drogue train-detector`: renders the detector's training set with the simulator, trains
+// the boosted detector (detect/training.h) and writes the model; then, or with
+// --evaluate-only for an existing model, measures it on held-out renders and photographs
+// and times detection and tracking on 1936×1456 frames.
+#include <memory>
+#include <string>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "drogue/detect/detector.h"
+#include "drogue/detect/training.h"
+#include "drogue/exe/commands.h"
+#include "drogue/sim/renderer.h"
+#include "drogue/sim/scenario.h"
+#include "drogue/track/tracker.h"
+#include "drogue/util/error.h"
+#include "drogue/util/timer.h"
+
+namespace drogue {
+namespace {
+
+struct TrainDetectorArgs {
+  std::string out;
+  std::string model;
+  bool evaluate_only = false;
+  bool no_evaluate = false;
+  DetectorTrainingOptions training;
+  DetectorEvaluationOptions evaluation;
+  int tracking_frames = 20;
+};
+
+// Times DrogueTracker::Update on the first frames of the `sequence` scenario, fed the true
+// box after each frame (as the later stages would).
+nlohmann::json TimeTracking(int frames) {
+  const Scenario scenario = MakeNamedScenario("sequence", 1);
+  frames = std::min(frames, static_cast<int>(scenario.frames.size()));
+  DrogueTracker tracker({});
+  double total_ms = 0, max_ms = 0;
+  int tracked = 0;
+  for (int i = 0; i < frames; ++i) {
+    const StereoFrame frame = RenderScenarioFrame(scenario, i);
+    if (i == 0) {
+      tracker.Init(frame.left, frame.box_left_px);
+      continue;
+    }
+    Timer timer;
+    const TrackResult result = tracker.Update(frame.left);
+    const double ms = timer.ElapsedMs();
+    total_ms += ms;
+    max_ms = std::max(max_ms, ms);
+    if (!result.success) {
+      tracker.Init(frame.left, frame.box_left_px);  // re-detection, here from the truth
+      continue;
+    }
+    ++tracked;
+    tracker.Correct(frame.box_left_px);
+  }
+  const int updates = std::max(1, frames - 1);
+  return {{"frames", updates}, {"tracked", tracked}, {"mean_update_ms", total_ms / updates},
+          {"max_update_ms", max_ms}};
+}
+
+void Run(const TrainDetectorArgs& args) {
+  nlohmann::json out;
+  std::string model_path = args.model;
+  if (!args.evaluate_only) {
+    CheckInput(!args.out.empty(), "train-detector: --out is required (or --evaluate-only)");
+    args.training.Check();
+    DetectorTrainingReport report;
+    const BoostedModel model = TrainDetector(args.training, &report);
+    WriteBoostedModel(model, args.out);
+    model_path = args.out;
+    out["training"] = {{"model", args.out},
+                       {"seed", args.training.seed},
+                       {"positives", report.positives},
+                       {"negatives", report.negatives},
+                       {"hard_negatives_per_round", report.hard_negatives},
+                       {"trees", model.trees.size()},
+                       {"render_seconds", report.render_seconds},
+                       {"train_seconds", report.train_seconds}};
+  }
+  if (!args.no_evaluate) {
+    DetectorOptions detector_options;
+    detector_options.model_path = model_path;
+    const std::unique_ptr<Detector> detector = CreateDetector(detector_options);
+    const DetectorEvaluation e = EvaluateDetector(args.evaluation, *detector);
+    nlohmann::json photos = nlohmann::json::array();
+    int held_out_photos = 0, held_out_fp = 0, training_fp = 0;
+    for (const PhotoFalsePositives& p : e.photos) {
+      photos.push_back({{"name", p.name}, {"training", p.used_in_training},
+                        {"false_positives", p.false_positives}});
+      if (p.used_in_training) {
+        training_fp += p.false_positives;
+      } else {
+        ++held_out_photos;
+        held_out_fp += p.false_positives;
+      }
+    }
+    const int training_photos = static_cast<int>(e.photos.size()) - held_out_photos;
+    out["evaluation"] = {
+        {"model", model_path.empty() ? DefaultDetectorModelPath() : model_path},
+        {"seed", args.evaluation.seed},
+        {"min_iou", args.evaluation.min_iou},
+        {"positive_renders", e.positive_renders},
+        {"true_positives", e.true_positives},
+        {"false_positives", e.false_positives},
+        {"recall", e.recall},
+        {"precision", e.precision},
+        {"best_detection_recall", e.best_detection_recall},
+        {"mean_matched_iou", e.mean_matched_iou},
+        {"negative_renders", e.negative_renders},
+        {"negative_render_false_positives", e.negative_render_false_positives},
+        {"held_out_photos", held_out_photos},
+        {"held_out_photo_false_positives_per_image",
+         held_out_photos > 0 ? double(held_out_fp) / held_out_photos : 0.0},
+        {"training_photos", training_photos},
+        {"training_photo_false_positives_per_image",
+         training_photos > 0 ? double(training_fp) / training_photos : 0.0},
+        {"photos", photos},
+        {"mean_detect_ms", e.mean_detect_ms},
+        {"max_detect_ms", e.max_detect_ms}};
+    if (args.tracking_frames > 1) out["tracking"] = TimeTracking(args.tracking_frames);
+  }
+  std::printf("%s\n", out.dump(2).c_str());
+}
+
+}  // namespace
+
+void AddTrainDetectorCommand(CLI::App& app) {
+  auto args = std::make_shared<TrainDetectorArgs>();
+  args->evaluation.photo_dir = OpenCvSamplesDir();
+  CLI::App* cmd = app.add_subcommand(
+      "train-detector",
+      "Train the boosted drogue detector on simulator renders and write the model; then "
+      "evaluate it. Positives: renders of the drogue at 1.5-4 m, attitudes up to 15 deg, random "
+      "light, sensor and backgrounds; negatives: renders without it, background windows and "
+      "opencv-doc photographs, plus hard negatives mined by bootstrapping. The evaluation "
+      "uses held-out seeds, poses and backgrounds (recall and precision at IoU >= 0.5), "
+      "counts false positives on every opencv-doc photograph, and times detection and "
+      "tracking per 1936x1456 frame. Prints one JSON object.");
+  cmd->add_option("--out", args->out, "Where to write the model (.yaml or .yaml.gz)");
+  cmd->add_option("--seed", args->training.seed, "Seed of every random draw of the training")
+      ->capture_default_str();
+  cmd->add_option("--positives", args->training.positive_renders,
+                  "Training renders with the drogue")->capture_default_str();
+  cmd->add_option("--negatives", args->training.negative_renders,
+                  "Training renders without the drogue")->capture_default_str();
+  cmd->add_option("--trees", args->training.boost.num_trees, "Boosted trees")
+      ->capture_default_str();
+  cmd->add_option("--rounds", args->training.bootstrap_rounds, "Hard-negative mining rounds")
+      ->capture_default_str();
+  cmd->add_flag("--evaluate-only", args->evaluate_only,
+                "Only evaluate the model given by --model (default: the committed one)");
+  cmd->add_option("--model", args->model, "Model to evaluate with --evaluate-only");
+  cmd->add_flag("--no-evaluate", args->no_evaluate, "Train only");
+  cmd->add_option("--eval-seed", args->evaluation.seed, "Seed of the held-out renders")
+      ->capture_default_str();
+  cmd->add_option("--eval-positives", args->evaluation.positive_renders,
+                  "Held-out renders with the drogue")->capture_default_str();
+  cmd->add_option("--eval-negatives", args->evaluation.negative_renders,
+                  "Held-out renders without the drogue")->capture_default_str();
+  cmd->add_option("--photos", args->evaluation.photo_dir,
+                  "Directory of photographs without a drogue ('' = none)")
+      ->capture_default_str();
+  cmd->add_option("--tracking-frames", args->tracking_frames,
+                  "Frames of the 'sequence' scenario for the tracking time (0 = skip)")
+      ->capture_default_str();
+  cmd->callback([args] { Run(*args); });
+}
+
+}  // namespace drogue
