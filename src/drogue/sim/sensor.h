@@ -11,9 +11,9 @@
 
 #include <opencv2/core.hpp>
 
-namespace drogue {
+#include "drogue/camera/rectification.h"  // Camera
 
-enum class Camera { kLeft = 0, kRight = 1 };
+namespace drogue {
 
 struct SensorOptions {
   bool enabled = true;               // false: only quantize (noise-free, sharp images)
