@@ -22,3 +22,10 @@ if(TARGET test_e2e_calib_cli)
   target_compile_definitions(test_e2e_calib_cli PRIVATE DROGUE_EXE="$<TARGET_FILE:drogue>"
     DROGUE_CAMERA_TESTDATA_DIR="${PROJECT_SOURCE_DIR}/src/drogue/camera/testdata")
 endif()
+
+# drogue render: the smoke scenario on a small rig, a scenario file, bad input (exit 2).
+drogue_add_test(e2e render_cli SRCS render_cli_test.cc DEPS drogue_dataset nlohmann_json::nlohmann_json)
+if(TARGET test_e2e_render_cli)
+  add_dependencies(test_e2e_render_cli drogue)
+  target_compile_definitions(test_e2e_render_cli PRIVATE DROGUE_EXE="$<TARGET_FILE:drogue>")
+endif()

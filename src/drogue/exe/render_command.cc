@@ -1,5 +1,6 @@
 // `drogue render`: renders a simulated stereo scenario into a dataset directory.
 #include <cstdio>
+#include <ctime>
 #include <memory>
 #include <set>
 #include <string>
@@ -28,6 +29,7 @@ struct RenderArgs {
 
 void RunRender(const RenderArgs& args) {
   const Timer total;
+  const std::clock_t cpu_start = std::clock();
   Scenario scenario;
   if (!args.scenario_file.empty()) {
     scenario = LoadScenarioFile(args.scenario_file);
@@ -76,6 +78,8 @@ void RunRender(const RenderArgs& args) {
       {"image_size", {scenario.rig.image_size.width, scenario.rig.image_size.height}},
       {"seconds_per_pair", render_ms / 1000 / num_frames},
       {"seconds_total", total.ElapsedMs() / 1000},
+      // All threads' CPU time: on a loaded machine wall time says little about the work.
+      {"cpu_seconds_total", static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC},
       {"backgrounds", std::vector<std::string>(notes.begin(), notes.end())}};
   std::printf("%s\n", summary.dump().c_str());
 }

@@ -8,7 +8,6 @@
 #include <memory>
 #include <mutex>
 
-#include <opencv2/calib3d.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -21,45 +20,33 @@
 namespace drogue {
 namespace {
 
-// Fixed-point iterations of cv::undistortPoints; far past convergence for plumb-bob lenses
-// of a few percent distortion (the residual is below 1e-9 px), cheap enough for a cache.
-const cv::TermCriteria kUndistortCriteria(cv::TermCriteria::COUNT, 10, 0);
+// Pixels whose corner rays differ by at most this are smooth: the mean of the corner rays
+// stands for the full subpixel grid, gray levels.
+constexpr float kSmoothGray = 2;
 
 // A drogue point must be this far in front of a camera for its image box to be trusted, mm.
 constexpr double kMinDepthMm = 1;
 
 using Distortion = cv::Vec<double, 5>;
 
-// Normalized undistorted coordinates (Nx1 CV_64FC2) of raw pixel positions (Nx1 CV_64FC2).
-cv::Mat Undistort(const cv::Mat& pixels, const cv::Matx33d& K, const Distortion& D) {
-  cv::Mat normalized(pixels.size(), CV_64FC2);
-  constexpr int kChunk = 1 << 14;
-  const int num_chunks = (pixels.rows + kChunk - 1) / kChunk;
-  cv::parallel_for_(cv::Range(0, num_chunks), [&](const cv::Range& chunks) {
-    for (int c = chunks.start; c < chunks.end; ++c) {
-      const cv::Range rows(c * kChunk, std::min(pixels.rows, (c + 1) * kChunk));
-      cv::Mat out = normalized.rowRange(rows);
-      cv::undistortPoints(pixels.rowRange(rows), out, K, D, cv::noArray(), cv::noArray(),
-                          kUndistortCriteria);
-    }
-  });
-  return normalized;
-}
-
-// Refines normalized undistorted coordinates *x, *y of the raw pixel (u, v) by the
-// fixed-point iteration of cv::undistortPoints (plumb-bob model), from a close start.
-void RefineUndistorted(const cv::Matx33d& K, const Distortion& D, double u, double v, double* x,
-                       double* y) {
-  const double yd = (v - K(1, 2)) / K(1, 1);
-  const double xd = (u - K(0, 2) - K(0, 1) * yd) / K(0, 0);
-  for (int i = 0; i < 4; ++i) {
-    const double r2 = *x * *x + *y * *y;
+// `iterations` of the fixed-point iteration of cv::undistortPoints (plumb-bob model) for
+// the raw pixel `pixel_px`, from `start`; returns the last iterate and, in *change, the last step.
+cv::Vec2d IterateUndistortion(const cv::Matx33d& K, const Distortion& D, cv::Point2d pixel_px,
+                              cv::Vec2d start, int iterations, double* change = nullptr) {
+  const double yd = (pixel_px.y - K(1, 2)) / K(1, 1);
+  const double xd = (pixel_px.x - K(0, 2) - K(0, 1) * yd) / K(0, 0);
+  double x = start[0], y = start[1];
+  for (int i = 0; i < iterations; ++i) {
+    const double r2 = x * x + y * y;
     const double radial = 1 + r2 * (D[0] + r2 * (D[1] + r2 * D[4]));
-    const double dx = 2 * D[2] * *x * *y + D[3] * (r2 + 2 * *x * *x);
-    const double dy = D[2] * (r2 + 2 * *y * *y) + 2 * D[3] * *x * *y;
-    *x = (xd - dx) / radial;
-    *y = (yd - dy) / radial;
+    const double dx = 2 * D[2] * x * y + D[3] * (r2 + 2 * x * x);
+    const double dy = D[2] * (r2 + 2 * y * y) + 2 * D[3] * x * y;
+    const double x_next = (xd - dx) / radial, y_next = (yd - dy) / radial;
+    if (change != nullptr) *change = std::abs(x_next - x) + std::abs(y_next - y);
+    x = x_next;
+    y = y_next;
   }
+  return {x, y};
 }
 
 // The normalized ray coordinates of every pixel center of one camera.
@@ -82,17 +69,20 @@ std::shared_ptr<const PixelRays> CachedPixelRays(cv::Size size, const cv::Matx33
   rays->size = size;
   rays->K = K;
   rays->D = D;
-  cv::Mat pixels(size.area(), 1, CV_64FC2);
-  for (int v = 0; v < size.height; ++v) {
-    for (int u = 0; u < size.width; ++u) pixels.at<cv::Vec2d>(v * size.width + u) = {1.0 * u, 1.0 * v};
-  }
-  rays->xy = Undistort(pixels, K, D).reshape(2, size.height);
+  rays->xy.create(size, CV_64FC2);
+  cv::parallel_for_(cv::Range(0, size.height), [&](const cv::Range& rows) {
+    for (int v = rows.start; v < rows.end; ++v) {
+      cv::Vec2d* xy = rays->xy.ptr<cv::Vec2d>(v);
+      for (int u = 0; u < size.width; ++u) xy[u] = UndistortPixel(K, D, {1.0 * u, 1.0 * v});
+    }
+  });
   cache.push_back(rays);
   if (cache.size() > 4) cache.pop_front();
   return rays;
 }
 
 int Mirror(std::int64_t i, int n) {
+  if (i >= 0 && i < n) return static_cast<int>(i);
   std::int64_t m = i % (2 * static_cast<std::int64_t>(n));
   if (m < 0) m += 2 * n;
   return static_cast<int>(m < n ? m : 2 * n - 1 - m);
@@ -145,59 +135,50 @@ float Trace(const CameraScene& scene, double x, double y, bool test_drogue) {
   return SampleBackground(*scene.background, p[0], p[1]);
 }
 
-// Renders one camera. Pixels inside `box` test the drogue, with supersampling^2 rays each.
+// Renders one camera. Pixels inside `box` test the drogue, with up to supersampling^2 rays.
 cv::Mat RenderCamera(const CameraScene& scene, const PixelRays& rays, cv::Rect box,
                      int supersampling) {
   const cv::Size size = rays.size;
   const int s = supersampling;
-  const int samples = s * s;
-  // Subpixel rays of the box: the bilinear interpolation of the pixel rays, refined to the
-  // exact inverse of the lens model (the start is within ~1e-7 of it, so a few iterations
-  // reach ~1e-15).
-  cv::Mat box_xy;
-  if (s > 1 && !box.empty()) {
-    box_xy.create(box.area() * samples, 1, CV_64FC2);
-    cv::parallel_for_(cv::Range(0, box.height), [&](const cv::Range& box_rows) {
-      for (int v = box_rows.start; v < box_rows.end; ++v) {
-        for (int u = 0; u < box.width; ++u) {
-          for (int j = 0; j < s; ++j) {
-            for (int i = 0; i < s; ++i) {
-              const double pu = box.x + u + (i + 0.5) / s - 0.5;
-              const double pv = box.y + v + (j + 0.5) / s - 0.5;
-              const int u0 = std::clamp(static_cast<int>(std::floor(pu)), 0, size.width - 2);
-              const int v0 = std::clamp(static_cast<int>(std::floor(pv)), 0, size.height - 2);
-              const double a = pu - u0, b = pv - v0;
-              const cv::Vec2d start =
-                  (1 - b) * ((1 - a) * rays.xy.at<cv::Vec2d>(v0, u0) +
-                             a * rays.xy.at<cv::Vec2d>(v0, u0 + 1)) +
-                  b * ((1 - a) * rays.xy.at<cv::Vec2d>(v0 + 1, u0) +
-                       a * rays.xy.at<cv::Vec2d>(v0 + 1, u0 + 1));
-              cv::Vec2d& xy = box_xy.at<cv::Vec2d>(((v * box.width) + u) * samples + j * s + i);
-              xy = start;
-              RefineUndistorted(rays.K, rays.D, pu, pv, &xy[0], &xy[1]);
-            }
-          }
-        }
-      }
-    });
-  }
+  // The ray through the subpixel (i, j) of pixel (u, v): the bilinear interpolation of the
+  // pixel rays (within ~1e-8 px of the lens inverse), refined by two iterations of it.
+  auto sample = [&](int u, int v, int i, int j) {
+    const double pu = u + (i + 0.5) / s - 0.5, pv = v + (j + 0.5) / s - 0.5;
+    const int u0 = std::clamp(static_cast<int>(std::floor(pu)), 0, size.width - 2);
+    const int v0 = std::clamp(static_cast<int>(std::floor(pv)), 0, size.height - 2);
+    const double a = pu - u0, b = pv - v0;
+    const cv::Vec2d* r0 = rays.xy.ptr<cv::Vec2d>(v0) + u0;
+    const cv::Vec2d* r1 = rays.xy.ptr<cv::Vec2d>(v0 + 1) + u0;
+    const cv::Vec2d start = (1 - b) * ((1 - a) * r0[0] + a * r0[1]) + b * ((1 - a) * r1[0] + a * r1[1]);
+    const cv::Vec2d xy = IterateUndistortion(rays.K, rays.D, {pu, pv}, start, 2);
+    return Trace(scene, xy[0], xy[1], true);
+  };
   cv::Mat radiance(size, CV_32FC1);
   cv::parallel_for_(cv::Range(0, size.height), [&](const cv::Range& rows) {
     for (int v = rows.start; v < rows.end; ++v) {
       const cv::Vec2d* xy = rays.xy.ptr<cv::Vec2d>(v);
       float* out = radiance.ptr<float>(v);
       for (int u = 0; u < size.width; ++u) {
-        if (!box.contains({u, v})) {
-          out[u] = Trace(scene, xy[u][0], xy[u][1], false);
-        } else if (box_xy.empty()) {
-          out[u] = Trace(scene, xy[u][0], xy[u][1], true);
-        } else {
-          const cv::Vec2d* sample =
-              box_xy.ptr<cv::Vec2d>(((v - box.y) * box.width + (u - box.x)) * samples);
-          double sum = 0;
-          for (int k = 0; k < samples; ++k) sum += Trace(scene, sample[k][0], sample[k][1], true);
-          out[u] = static_cast<float>(sum / samples);
+        if (!box.contains({u, v}) || s == 1) {
+          out[u] = Trace(scene, xy[u][0], xy[u][1], box.contains({u, v}));
+          continue;
         }
+        // The corners of the subpixel grid first; the whole grid only where they disagree.
+        const float corners[4] = {sample(u, v, 0, 0), sample(u, v, s - 1, 0),
+                                  sample(u, v, 0, s - 1), sample(u, v, s - 1, s - 1)};
+        const auto [low, high] = std::minmax({corners[0], corners[1], corners[2], corners[3]});
+        if (high - low <= kSmoothGray) {
+          out[u] = (corners[0] + corners[1] + corners[2] + corners[3]) / 4;
+          continue;
+        }
+        double sum = 0;
+        for (int j = 0; j < s; ++j) {
+          for (int i = 0; i < s; ++i) {
+            const bool corner = (i == 0 || i == s - 1) && (j == 0 || j == s - 1);
+            sum += corner ? corners[(i == s - 1) + 2 * (j == s - 1)] : sample(u, v, i, j);
+          }
+        }
+        out[u] = static_cast<float>(sum / (s * s));
       }
     }
   });
@@ -254,6 +235,18 @@ cv::Mat ProceduralTexture(std::uint64_t seed) {
 }
 
 }  // namespace
+
+cv::Vec2d UndistortPixel(const cv::Matx33d& K, const cv::Vec<double, 5>& D, cv::Point2d pixel_px) {
+  const double yd = (pixel_px.y - K(1, 2)) / K(1, 1);
+  cv::Vec2d xy((pixel_px.x - K(0, 2) - K(0, 1) * yd) / K(0, 0), yd);
+  // Converges linearly (by ~2 |k1| r^2 a step); stop when the step is below 1e-15.
+  for (int i = 0; i < 10; ++i) {
+    double change = 0;
+    xy = IterateUndistortion(K, D, pixel_px, xy, 5, &change);
+    if (change < 1e-15) break;
+  }
+  return xy;
+}
 
 void BackgroundOptions::Check() const {
   CheckInput(distance_mm > 0 && std::isfinite(distance_mm),

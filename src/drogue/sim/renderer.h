@@ -1,13 +1,15 @@
 // The ray-cast stereo renderer of the simulator and the ground truth of what it renders.
 //
-// Per camera and pixel, the ray is the inverse of the lens model (cv::undistortPoints of the
-// pixel center; cached per rig), so the images agree exactly with cv::projectPoints, which
-// gives the ground truth. The ray is intersected analytically, in double precision, with
+// Per camera and pixel, the ray is the inverse of the lens model (UndistortPixel, the
+// iteration of cv::undistortPoints run to convergence; cached per camera), so the images
+// agree with cv::projectPoints, which gives the ground truth, to ~1e-9 px. The ray is intersected analytically, in double precision, with
 // the drogue (drogue_model.h) and the background plane; the nearest hit gives the radiance:
 // Lambertian shading of the drogue's albedo under a directional light plus ambient (the same
 // for both cameras, so left and right agree), or the background photo. Inside the drogue's
 // bounding box (+ margin) each pixel is the mean of supersampling^2 rays on a regular
-// subpixel grid (anti-aliasing), each through its own undistorted subpixel position.
+// subpixel grid (anti-aliasing), each through its own undistorted subpixel position; where
+// the grid's four corner rays agree within 2 gray levels (no edge in the pixel), their mean
+// stands for the grid.
 //
 // Background: a plane perpendicular to the left optical axis at distance_mm, textured with
 // a photograph mapped in mm (so both cameras see the same plane), mirrored-tiled to cover
@@ -95,6 +97,12 @@ struct StereoFrame {
 StereoFrame RenderStereo(const RenderOptions& options, const StereoRig& rig,
                          const DrogueModel& model, const std::optional<DroguePose>& pose,
                          const Background& background, const Lighting& lighting = {});
+
+// The normalized coordinates (x, y, with z = 1) of the ray through the raw pixel position
+// `pixel_px`: the inverse of cv::projectPoints with K, D (the fixed-point iteration of
+// cv::undistortPoints, run until the step is below 1e-15). Assumes mild distortion, where
+// the iteration converges.
+cv::Vec2d UndistortPixel(const cv::Matx33d& K, const cv::Vec<double, 5>& D, cv::Point2d pixel_px);
 
 // The boxes of the projected outline (OutlinePointsInLeftMm) in the raw left and right
 // images, and whether both lie inside the images with `margin_px` to spare.

@@ -77,6 +77,28 @@ double HoleRadiusPx(const StereoRig& rig, const DrogueModel& model, const cv::Po
   return rig.K1(0, 0) * model.hole_diameter_mm / 2 / center.z;
 }
 
+TEST(UndistortPixel, InvertsProjectPointsAndAgreesWithUndistortPoints) {
+  const StereoRig rig = PaperRig();
+  std::vector<cv::Point2d> pixels;
+  for (double v : {0.0, 0.3, 727.5, 1200.25, 1455.0}) {
+    for (double u : {0.0, 0.7, 967.5, 1500.5, 1935.0}) pixels.emplace_back(u, v);
+  }
+  std::vector<cv::Point3d> rays;
+  for (const cv::Point2d& p : pixels) {
+    const cv::Vec2d xy = UndistortPixel(rig.K1, rig.D1, p);
+    rays.emplace_back(xy[0], xy[1], 1);
+  }
+  std::vector<cv::Point2d> reprojected, opencv;
+  cv::projectPoints(rays, cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0), rig.K1, rig.D1, reprojected);
+  cv::undistortPoints(pixels, opencv, rig.K1, rig.D1, cv::noArray(), cv::noArray(),
+                      cv::TermCriteria(cv::TermCriteria::COUNT, 50, 0));
+  for (std::size_t i = 0; i < pixels.size(); ++i) {
+    EXPECT_NEAR(cv::norm(reprojected[i] - pixels[i]), 0, 1e-9) << pixels[i];
+    EXPECT_NEAR(rays[i].x, opencv[i].x, 1e-13) << pixels[i];
+    EXPECT_NEAR(rays[i].y, opencv[i].y, 1e-13) << pixels[i];
+  }
+}
+
 TEST(RenderStereo, FullSizeFrontalRenderPutsTheHoleOnTheProjectedCenter) {
   const StereoRig rig = PaperRig();
   const DrogueModel model = UntexturedModel();
@@ -92,11 +114,13 @@ TEST(RenderStereo, FullSizeFrontalRenderPutsTheHoleOnTheProjectedCenter) {
   EXPECT_NEAR(truth.center_px.y, rig.K1(1, 2), 1e-9);
   const double radius = HoleRadiusPx(rig, model, truth.center_in_left_mm);
   const cv::Point2d left = HoleCentroid(frame.left_radiance, truth.center_px, radius);
+  RecordProperty("left_error_px", std::to_string(cv::norm(left - truth.center_px)));
   EXPECT_NEAR(left.x, truth.center_px.x, kHoleCentroidTolerancePx);
   EXPECT_NEAR(left.y, truth.center_px.y, kHoleCentroidTolerancePx);
   // The right camera sees the coupling 234 mm off its axis (about 6 deg).
   const cv::Point2d right_truth = ProjectToRight(rig, {truth.center_in_left_mm})[0];
   const cv::Point2d right = HoleCentroid(frame.right_radiance, right_truth, radius);
+  RecordProperty("right_error_px", std::to_string(cv::norm(right - right_truth)));
   EXPECT_NEAR(right.x, right_truth.x, kHoleCentroidTolerancePx);
   EXPECT_NEAR(right.y, right_truth.y, kHoleCentroidTolerancePx);
   // The 8-bit images are the rounded radiance.
@@ -116,10 +140,12 @@ TEST(RenderStereo, OffCenterTiltedRenderPutsTheHoleOnTheProjectedCenter) {
   const GroundTruthRow& truth = *frame.ground_truth;
   const double radius = HoleRadiusPx(rig, model, truth.center_in_left_mm);
   const cv::Point2d left = HoleCentroid(frame.left_radiance, truth.center_px, radius);
+  RecordProperty("left_error_px", std::to_string(cv::norm(left - truth.center_px)));
   EXPECT_NEAR(left.x, truth.center_px.x, kHoleCentroidTolerancePx);
   EXPECT_NEAR(left.y, truth.center_px.y, kHoleCentroidTolerancePx);
   const cv::Point2d right_truth = ProjectToRight(rig, {truth.center_in_left_mm})[0];
   const cv::Point2d right = HoleCentroid(frame.right_radiance, right_truth, radius);
+  RecordProperty("right_error_px", std::to_string(cv::norm(right - right_truth)));
   EXPECT_NEAR(right.x, right_truth.x, kHoleCentroidTolerancePx);
   EXPECT_NEAR(right.y, right_truth.y, kHoleCentroidTolerancePx);
 }

@@ -197,5 +197,13 @@ TEST(LoadScenarioFile, UnreadableOrMalformedFilesThrowInputError) {
   }
 }
 
+TEST(LoadScenarioFile, TheCommittedExampleFilesLoad) {
+  for (const char* name : {"sweep-horizontal.yaml", "poses-tilted.yaml"}) {
+    const Scenario s = LoadScenarioFile(std::string(DROGUE_DATA_DIR) + "/scenarios/" + name);
+    EXPECT_FALSE(s.frames.empty()) << name;
+    EXPECT_EQ(s.skipped_frames, 0) << name;
+  }
+}
+
 }  // namespace
 }  // namespace drogue
