@@ -23,5 +23,7 @@ void AddCalibrateCommand(CLI::App& app);
 void AddTrainDetectorCommand(CLI::App& app);
 // `drogue render --scenario NAME | --scenario-file F.yaml --out DIR [--seed N] [--calib C]`.
 void AddRenderCommand(CLI::App& app);
+// `drogue experiment [--out DIR] [--suite paper|hard] [--methods a,b] [--frames-per-group N]`.
+void AddExperimentCommand(CLI::App& app);
 
 }  // namespace drogue

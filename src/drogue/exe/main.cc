@@ -25,6 +25,7 @@ int main(int argc, char** argv) {
       drogue::AddCalibrateCommand,
       drogue::AddRenderCommand,
       drogue::AddTrainDetectorCommand,
+      drogue::AddExperimentCommand,
   };
   for (auto add : commands) add(app);
   try {

@@ -1,0 +1,378 @@
+#include "drogue/eval/experiment.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <thread>
+
+#include "drogue/center/estimator.h"
+#include "drogue/dataset/dataset.h"
+#include "drogue/eval/plot.h"
+#include "drogue/pipeline/debug_images.h"
+#include "drogue/pipeline/groundtruth_box.h"
+#include "drogue/pipeline/sequence.h"
+#include "drogue/sim/scenario.h"
+#include "drogue/util/error.h"
+#include "drogue/util/timer.h"
+
+namespace drogue {
+namespace {
+
+// Scenario indices: `per_group` evenly spaced frames of each run of kExperimentGroupSize.
+std::vector<int> SampleFrames(int num_frames, int per_group) {
+  std::vector<int> indices;
+  for (int start = 0; start < num_frames; start += kExperimentGroupSize) {
+    const int size = std::min(kExperimentGroupSize, num_frames - start);
+    const int take = std::min(per_group, size);
+    for (int i = 0; i < take; ++i) {
+      indices.push_back(start + (take == 1 ? (size - 1) / 2 : i * (size - 1) / (take - 1)));
+    }
+  }
+  return indices;
+}
+
+// Renders the frames into DIR as a dataset, `threads` frames at a time.
+void RenderDataset(const Scenario& scenario, const std::vector<int>& indices,
+                   const std::string& dir, const ExperimentProgress& progress) {
+  DatasetWriter writer(dir, scenario.rig);
+  const int threads = std::max(1u, std::thread::hardware_concurrency());
+  const int total = static_cast<int>(indices.size());
+  if (progress) progress("render", 0, total);
+  for (int start = 0; start < total; start += threads) {
+    const int count = std::min(threads, total - start);
+    std::vector<StereoFrame> frames(count);
+    std::vector<std::thread> workers;
+    for (int i = 0; i < count; ++i) {
+      workers.emplace_back([&, i] { frames[i] = RenderScenarioFrame(scenario, indices[start + i]); });
+    }
+    for (std::thread& worker : workers) worker.join();
+    for (int i = 0; i < count; ++i) {
+      writer.Add(indices[start + i], frames[i].left, frames[i].right, frames[i].ground_truth);
+    }
+    if (progress) progress("render", start + count, total);
+  }
+  writer.Finish();
+}
+
+double Displacement(const GroundTruthRow& row, const cv::Point2d& rig_axis_mm) {
+  return std::max(std::abs(row.center_in_left_mm.x - rig_axis_mm.x),
+                  std::abs(row.center_in_left_mm.y - rig_axis_mm.y));
+}
+
+// The figures of one frame: the one with the largest displacement (where the methods differ
+// most). Returns the paths written; notes what it could not draw.
+std::vector<std::string> WriteFigures(const ExperimentOptions& options, const Dataset& dataset,
+                                      const std::vector<FrameResult>& results,
+                                      const cv::Point2d& rig_axis_mm,
+                                      std::vector<std::string>& notes) {
+  std::vector<std::string> plots;
+  const std::string& out = options.out_dir;
+  const std::vector<GroundTruthRow>& truth = dataset.ground_truth();
+  if (truth.empty()) return plots;
+  const GroundTruthRow row = *std::max_element(
+      truth.begin(), truth.end(), [&](const GroundTruthRow& a, const GroundTruthRow& b) {
+        return Displacement(a, rig_axis_mm) < Displacement(b, rig_axis_mm);
+      });
+  const Dataset::Frame frame = dataset.Load(row.frame);
+  if (!frame.error.empty()) {
+    notes.push_back("figures: " + frame.error);
+    return plots;
+  }
+  const cv::Rect2d image(0, 0, dataset.rig().image_size.width, dataset.rig().image_size.height);
+  const cv::Rect2d box = GroundTruthBox(dataset.rig(), row) & image;
+
+  // Fig. 3 and 4: the paper method's depth map and midline fits.
+  LocateOptions locate;
+  locate.method = "paper";
+  const LocateResult located = Locator(locate, dataset.rig()).Locate(frame.left, frame.right, box);
+  WriteDebugImages(out + "/frame_debug", located);
+  plots.push_back(out + "/frame_debug");
+  const std::string frame_name = "frame " + std::to_string(row.frame);
+  if (!GnuplotAvailable()) {
+    notes.push_back("gnuplot not found: error_vs_displacement.png, depth_map.png and "
+                    "midline_*.png not drawn (apt-get install gnuplot-nox)");
+  } else {
+    if (PlotDepthMap(out, located.depth)) plots.push_back(out + "/depth_map.png");
+    if (PlotMidlineFit(out, "midline_horizontal", frame_name + ": horizontal midline",
+                       located.center.horizontal)) {
+      plots.push_back(out + "/midline_horizontal.png");
+    }
+    if (PlotMidlineFit(out, "midline_vertical", frame_name + ": vertical midline",
+                       located.center.vertical)) {
+      plots.push_back(out + "/midline_vertical.png");
+    }
+  }
+
+  // Fig. 5: ground truth and every method's center on the image.
+  std::vector<std::pair<std::string, cv::Point2d>> centers;
+  double max_error_px = 0;
+  for (const std::string& method : options.methods) {
+    for (const FrameResult& r : results) {
+      if (r.method != method || r.frame != row.frame) continue;
+      if (r.ok) {
+        centers.emplace_back(method, *r.center_px);
+        max_error_px = std::max(max_error_px, cv::norm(*r.center_px - row.center_px));
+      }
+      break;
+    }
+  }
+  DrawCenterOverlay(out + "/center_overlay_drogue.png", frame.left, box, 3, row.center_px, centers);
+  plots.push_back(out + "/center_overlay_drogue.png");
+  const int half = std::clamp(static_cast<int>(std::ceil(1.5 * max_error_px)), 6,
+                              static_cast<int>(box.width / 2));
+  const cv::Rect zoom(cvRound(row.center_px.x) - half, cvRound(row.center_px.y) - half,
+                      2 * half + 1, 2 * half + 1);
+  DrawCenterOverlay(out + "/center_overlay.png", frame.left, zoom,
+                    std::max(1, 640 / zoom.width), row.center_px, centers);
+  plots.push_back(out + "/center_overlay.png");
+  return plots;
+}
+
+std::string Cell(const std::optional<double>& value, const char* format = "%.4f") {
+  if (!value) return "-";
+  char text[32];
+  std::snprintf(text, sizeof text, format, *value);
+  return text;
+}
+
+// Left-aligned first column, right-aligned others.
+std::string FormatRows(const std::vector<std::vector<std::string>>& rows) {
+  std::vector<std::size_t> widths;
+  for (const auto& row : rows) {
+    widths.resize(std::max(widths.size(), row.size()), 0);
+    for (std::size_t c = 0; c < row.size(); ++c) widths[c] = std::max(widths[c], row[c].size());
+  }
+  std::string text;
+  for (const auto& row : rows) {
+    for (std::size_t c = 0; c < row.size(); ++c) {
+      const std::string pad(widths[c] - row[c].size(), ' ');
+      text += c == 0 ? row[c] + pad : "  " + pad + row[c];
+    }
+    text += "\n";
+  }
+  return text;
+}
+
+}  // namespace
+
+void ExperimentOptions::Check() const {
+  CheckInput(!suite.empty(), "experiment: suite must name a scenario");
+  CheckInput(!methods.empty(), "experiment: methods must not be empty");
+  const std::vector<std::string>& known = CenterMethodNames();
+  std::string list;
+  for (const std::string& name : known) list += (list.empty() ? "" : ", ") + name;
+  std::set<std::string> seen;
+  for (const std::string& method : methods) {
+    CheckInput(std::find(known.begin(), known.end(), method) != known.end(),
+               "experiment: methods: unknown method '" + method + "' (known: " + list + ")");
+    CheckInput(seen.insert(method).second,
+               "experiment: methods: '" + method + "' is given twice");
+  }
+  CheckInput(frames_per_group >= 1 && frames_per_group <= kExperimentGroupSize,
+             "experiment: frames_per_group must be in 1.." + std::to_string(kExperimentGroupSize));
+  CheckInput(!out_dir.empty(), "experiment: out_dir must be given");
+}
+
+std::vector<MethodDisplacement> ErrorByDisplacement(const std::vector<GroundTruthRow>& truth,
+                                                    const std::vector<FrameResult>& results,
+                                                    const std::vector<std::string>& methods,
+                                                    const cv::Point2d& rig_axis_mm) {
+  std::map<int, const GroundTruthRow*> by_frame;
+  double max_mm = 0;
+  for (const GroundTruthRow& row : truth) {
+    by_frame[row.frame] = &row;
+    max_mm = std::max(max_mm, Displacement(row, rig_axis_mm));
+  }
+  const int num_bins = static_cast<int>(max_mm / kDisplacementBinMm) + 1;
+  std::vector<MethodDisplacement> out;
+  for (const std::string& method : methods) {
+    std::vector<double> sum_sq(num_bins, 0);
+    std::vector<int> counts(num_bins, 0);
+    std::set<int> seen;
+    for (const FrameResult& r : results) {
+      if (r.method != method || !seen.insert(r.frame).second || !r.ok) continue;
+      const auto it = by_frame.find(r.frame);
+      if (it == by_frame.end()) continue;
+      const int bin = static_cast<int>(Displacement(*it->second, rig_axis_mm) / kDisplacementBinMm);
+      const cv::Point2d error = *r.center_px - it->second->center_px;
+      sum_sq[bin] += error.dot(error);
+      ++counts[bin];
+    }
+    MethodDisplacement m{method, {}};
+    for (int b = 0; b < num_bins; ++b) {
+      DisplacementBin bin{b * kDisplacementBinMm, (b + 1) * kDisplacementBinMm, counts[b], {}};
+      if (counts[b] > 0) bin.rms_radial_px = std::sqrt(sum_sq[b] / counts[b]);
+      m.bins.push_back(bin);
+    }
+    out.push_back(m);
+  }
+  return out;
+}
+
+ExperimentResult RunExperiment(const ExperimentOptions& options,
+                               const ExperimentProgress& progress) {
+  options.Check();
+  const Timer total;
+  ExperimentResult result;
+  const std::string& out = options.out_dir;
+  std::error_code error;
+  std::filesystem::create_directories(out, error);
+  CheckInput(!error, out + ": cannot create the directory: " + error.message());
+
+  const Scenario scenario = MakeNamedScenario(options.suite, options.seed);
+  const std::vector<int> indices =
+      SampleFrames(static_cast<int>(scenario.frames.size()), options.frames_per_group);
+  CheckInput(!indices.empty(), "experiment: scenario " + options.suite + " has no frames");
+  result.frames = static_cast<int>(indices.size());
+  const std::string data_dir = out + "/data";
+  std::filesystem::remove_all(data_dir, error);  // a previous run's frames must not mix in
+  Timer stage;
+  RenderDataset(scenario, indices, data_dir, progress);
+  result.render_s = stage.ElapsedMs() / 1000;
+
+  stage.Restart();
+  const Dataset dataset = Dataset::Open(data_dir);
+  const std::string results_path = out + "/results.jsonl";
+  std::vector<std::pair<std::string, SequenceSummary>> summaries;
+  std::vector<double> run_s;
+  {
+    ResultsWriter writer(results_path);
+    for (const std::string& method : options.methods) {
+      SequenceOptions sequence;
+      sequence.locate.method = method;
+      sequence.box_from_groundtruth = options.box_from_groundtruth;
+      const Timer method_timer;
+      if (progress) progress("run " + method, 0, dataset.num_frames());
+      summaries.emplace_back(method, RunSequence(sequence, dataset, writer, [&](int done, int n) {
+                               if (progress) progress("run " + method, done, n);
+                             }));
+      run_s.push_back(method_timer.ElapsedMs() / 1000);
+    }
+  }
+  result.run_s = stage.ElapsedMs() / 1000;
+
+  ReadReport read_report;
+  const std::vector<FrameResult> results = ReadResults(results_path, &read_report);
+  result.report = Evaluate(dataset.ground_truth(), results, read_report);
+  const cv::Vec3d axis = dataset.rig().RightCenterInLeftMm() / 2;
+  const cv::Point2d rig_axis_mm(axis[0], axis[1]);
+  result.displacement =
+      ErrorByDisplacement(dataset.ground_truth(), results, options.methods, rig_axis_mm);
+  if (options.plots) {
+    if (GnuplotAvailable()) {
+      if (PlotErrorVsDisplacement(out, result.displacement)) {
+        result.plots.push_back(out + "/error_vs_displacement.png");
+      }
+    }
+    const std::vector<std::string> figures =
+        WriteFigures(options, dataset, results, rig_axis_mm, result.notes);
+    result.plots.insert(result.plots.end(), figures.begin(), figures.end());
+  }
+  if (options.suite == "hard") {
+    result.notes.push_back("the simulator has no partial occlusion by the probe: the hard "
+                           "suite varies attitude, distance, noise, blur and light only");
+  }
+  if (options.box_from_groundtruth) {
+    result.notes.push_back("stage 1 (detection + tracking) replaced by the ground-truth box");
+  }
+  result.total_s = total.ElapsedMs() / 1000;
+
+  nlohmann::json& j = result.json;
+  j["suite"] = options.suite;
+  j["seed"] = options.seed;
+  j["frames_per_group"] = options.frames_per_group;
+  j["frames"] = result.frames;
+  j["frame_ids"] = indices;
+  j["box_from_groundtruth"] = options.box_from_groundtruth;
+  j["paper_reference"] = {{"rms_v_px", kPaperRmsVerticalPx}, {"rms_u_px", kPaperRmsHorizontalPx}};
+  const nlohmann::json evaluated = ToJson(result.report);
+  j["ground_truth_frames"] = evaluated["ground_truth_frames"];
+  j["result_lines"] = evaluated["result_lines"];
+  j["malformed"] = evaluated["malformed"];
+  j["methods"] = nlohmann::json::array();
+  for (std::size_t m = 0; m < options.methods.size(); ++m) {
+    nlohmann::json entry = {{"method", options.methods[m]}};
+    for (const nlohmann::json& e : evaluated["methods"]) {
+      if (e["method"] == options.methods[m]) entry = e;
+    }
+    entry["displacement_bins"] = nlohmann::json::array();
+    for (const DisplacementBin& bin : result.displacement[m].bins) {
+      entry["displacement_bins"].push_back(
+          {{"low_mm", bin.low_mm},
+           {"high_mm", bin.high_mm},
+           {"frames", bin.frames},
+           {"rms_radial_px", bin.rms_radial_px ? nlohmann::json(*bin.rms_radial_px) : nullptr}});
+    }
+    entry["run_s"] = run_s[m];
+    for (const auto& [name, timing] : summaries[m].second.timing) {
+      entry["timing_ms"][name] = {{"median", timing.median_ms}, {"p95", timing.p95_ms}};
+    }
+    j["methods"].push_back(entry);
+  }
+  j["timing_s"] = {{"render", result.render_s}, {"run", result.run_s}, {"total", result.total_s}};
+  j["plots"] = result.plots;
+  j["notes"] = result.notes;
+  std::ofstream file(out + "/experiment.json");
+  file << j.dump(2) << "\n";
+  CheckInput(static_cast<bool>(file), out + "/experiment.json: cannot write");
+  result.success = true;
+  return result;
+}
+
+std::string FormatTable1(const ExperimentResult& result) {
+  std::vector<std::vector<std::string>> rows = {
+      {"method", "vertical RMS (px)", "horizontal RMS (px)", "radial median (px)", "frames",
+       "lost"}};
+  for (const MethodMetrics& m : result.report.methods) {
+    rows.push_back({m.method, Cell(m.rms_v_px), Cell(m.rms_u_px), Cell(m.median_radial_px),
+                    std::to_string(m.frames), std::to_string(m.lost)});
+  }
+  rows.push_back({"paper (published)", Cell(kPaperRmsVerticalPx), Cell(kPaperRmsHorizontalPx),
+                  "-", "100", "-"});
+  return "Table 1: RMS of the center point error (" + std::to_string(result.frames) +
+         " frames)\n" + FormatRows(rows);
+}
+
+std::string FormatDisplacementTable(const ExperimentResult& result) {
+  if (result.displacement.empty()) return "";
+  std::vector<std::vector<std::string>> rows = {{"displacement (mm)"}};
+  for (const MethodDisplacement& m : result.displacement) rows[0].push_back(m.method);
+  const std::vector<DisplacementBin>& first = result.displacement.front().bins;
+  for (std::size_t b = 0; b < first.size(); ++b) {
+    std::vector<std::string> row = {std::to_string(static_cast<int>(first[b].low_mm)) + "-" +
+                                    std::to_string(static_cast<int>(first[b].high_mm))};
+    for (const MethodDisplacement& m : result.displacement) {
+      row.push_back(Cell(m.bins[b].rms_radial_px) + " (" + std::to_string(m.bins[b].frames) + ")");
+    }
+    rows.push_back(row);
+  }
+  // How many times smaller than the first method's each method's error is, per bin.
+  std::string ratios;
+  const MethodDisplacement& reference = result.displacement.front();
+  for (std::size_t m = 1; m < result.displacement.size(); ++m) {
+    std::vector<double> values;
+    std::string line = reference.method + " / " + result.displacement[m].method + ":";
+    for (std::size_t b = 0; b < first.size(); ++b) {
+      const auto& ref = reference.bins[b].rms_radial_px;
+      const auto& own = result.displacement[m].bins[b].rms_radial_px;
+      if (ref && own && *own > 0) {
+        values.push_back(*ref / *own);
+        line += " " + Cell(values.back(), "%.2f");
+      } else {
+        line += " -";
+      }
+    }
+    const bool grows = values.size() >= 2 && std::is_sorted(values.begin(), values.end());
+    ratios += line + (grows ? "  (grows with displacement)\n" : "  (does not grow steadily)\n");
+  }
+  return "Radial RMS error (px) by lateral displacement max(|X|,|Y|) from the rig axis "
+         "(ok frames in parentheses)\n" +
+         FormatRows(rows) + "Improvement over " + reference.method + " per bin (ratio of RMS):\n" +
+         ratios;
+}
+
+}  // namespace drogue

@@ -1,0 +1,96 @@
+// The paper's accuracy experiment (section 3.3, Table 1) on the simulator.
+//
+// A named scenario (`paper`: 10 groups of robot-arm sweeps, 10 frames each; `hard`: random
+// attitude, distance, noise and light) is rendered once into OUT/data (a dataset directory,
+// dataset/dataset.h); every method then runs on those very frames through the sequence
+// runner (pipeline/sequence.h), all results going to OUT/results.jsonl, and is measured
+// against the ground truth with eval/metrics.h.
+//
+// Frames are sampled per group: a group is a run of kExperimentGroupSize consecutive
+// scenario frames (the paper scenario's groups), and `frames_per_group` frames are taken
+// evenly spaced from each (the paper samples "about 10" frames per group of 60-150). Frame
+// ids in the dataset are the scenario's frame indices.
+//
+// Lateral displacement of a frame: the ground-truth center's offset from the rig axis (the
+// line through the midpoint of the camera centers, parallel to the left optical axis),
+// d = max(|X - X_axis|, |Y - Y_axis|) in mm: the sweep offset of the paper's horizontal and
+// vertical groups. The radial pixel error r = |center_px - center_px_gt| of the ok frames is
+// summarized per bin of d (kDisplacementBinMm wide), to see whether the paper's claim ("the
+// larger the displacement, the greater the accuracy improvement") holds.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "drogue/eval/metrics.h"
+
+namespace drogue {
+
+inline constexpr int kExperimentGroupSize = 10;       // scenario frames per group
+inline constexpr double kDisplacementBinMm = 100;     // width of a displacement bin, mm
+inline constexpr double kPaperRmsVerticalPx = 0.47;   // the paper's Table 1, px
+inline constexpr double kPaperRmsHorizontalPx = 0.78;
+
+struct ExperimentOptions {
+  std::string suite = "paper";  // a named scenario (sim/scenario.h): paper, hard, smoke, ...
+  std::vector<std::string> methods = {"box", "ellipse", "paper-eq2", "paper"};  // estimator.h
+  int frames_per_group = 10;    // frames sampled from each group, 1..kExperimentGroupSize
+  std::uint64_t seed = 1;       // of the scenario (noise, random poses)
+  std::string out_dir;          // OUT: data/, results.jsonl, experiment.json, plots
+  // Stage 1 replaced by the ground-truth box (SequenceOptions::box_from_groundtruth).
+  bool box_from_groundtruth = true;
+  bool plots = true;            // write the PNG figures (gnuplot for the charts)
+
+  void Check() const;
+};
+
+// Radial error of one method's ok frames with displacement in [low_mm, high_mm).
+struct DisplacementBin {
+  double low_mm = 0, high_mm = 0;
+  int frames = 0;                  // ok frames in the bin
+  std::optional<double> rms_radial_px;  // absent when frames == 0
+};
+
+struct MethodDisplacement {
+  std::string method;
+  std::vector<DisplacementBin> bins;  // the same bins for every method, low to high
+};
+
+struct ExperimentResult {
+  bool success = false;
+  std::string message;
+  int frames = 0;                         // frames rendered (and run per method)
+  EvalReport report;                      // Evaluate() on OUT/results.jsonl
+  std::vector<MethodDisplacement> displacement;  // per method, in options.methods order
+  std::vector<std::string> plots;         // paths of the figures written
+  std::vector<std::string> notes;         // what was skipped and why (gnuplot missing, ...)
+  double render_s = 0, run_s = 0, total_s = 0;  // wall-clock, seconds
+  nlohmann::json json;                    // what OUT/experiment.json holds
+};
+
+// Reports progress: `stage` is "render" or "run <method>", `done` of `total` frames.
+using ExperimentProgress = std::function<void(const std::string& stage, int done, int total)>;
+
+// Runs the experiment described above. Throws InputError for bad options or an unwritable
+// OUT; a method that loses frames is not an error (they are counted as lost).
+ExperimentResult RunExperiment(const ExperimentOptions& options,
+                               const ExperimentProgress& progress = {});
+
+// The radial error per displacement bin (see above) of each method's first result per
+// frame; frames without ground truth are left out. `rig_axis_mm` is (X, Y) of the rig axis.
+std::vector<MethodDisplacement> ErrorByDisplacement(const std::vector<GroundTruthRow>& truth,
+                                                    const std::vector<FrameResult>& results,
+                                                    const std::vector<std::string>& methods,
+                                                    const cv::Point2d& rig_axis_mm);
+
+// The table of the paper's Table 1: one row per method (vertical RMS = RMS of the v error,
+// horizontal RMS = RMS of the u error, px; frames; lost), then the paper's published row.
+std::string FormatTable1(const ExperimentResult& result);
+// Radial RMS (px) per displacement bin: one row per bin, one column per method.
+std::string FormatDisplacementTable(const ExperimentResult& result);
+
+}  // namespace drogue

@@ -1,0 +1,92 @@
+// `drogue experiment`: the paper's Table 1 on the simulator (eval/experiment.h).
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "drogue/center/estimator.h"
+#include "drogue/eval/experiment.h"
+#include "drogue/exe/commands.h"
+#include "drogue/util/progress.h"
+
+namespace drogue {
+namespace {
+
+struct ExperimentArgs {
+  ExperimentOptions options;
+  bool json = false;
+};
+
+void RunExperimentCommand(const ExperimentArgs& args) {
+  args.options.Check();
+  std::unique_ptr<Progress> bar;
+  std::string current;
+  const ExperimentResult result =
+      RunExperiment(args.options, [&](const std::string& stage, int done, int total) {
+        if (stage != current) {
+          bar = std::make_unique<Progress>(stage, total);
+          current = stage;
+        }
+        bar->Update(done);
+      });
+  bar.reset();
+  for (const std::string& note : result.notes) std::fprintf(stderr, "experiment: %s\n", note.c_str());
+  std::fprintf(stderr, "experiment: %d frames, render %.1f s, run %.1f s, total %.1f s; %s/experiment.json\n",
+               result.frames, result.render_s, result.run_s, result.total_s,
+               args.options.out_dir.c_str());
+  if (args.json) {
+    std::cout << result.json.dump(2) << "\n";
+  } else {
+    std::cout << "suite " << args.options.suite << ", seed " << args.options.seed << "\n"
+              << FormatTable1(result) << "\n"
+              << FormatDisplacementTable(result);
+  }
+}
+
+}  // namespace
+
+void AddExperimentCommand(CLI::App& app) {
+  auto args = std::make_shared<ExperimentArgs>();
+  args->options.out_dir = "experiment";
+  CLI::App* sub = app.add_subcommand(
+      "experiment",
+      "Reproduces the paper's accuracy evaluation (section 3.3, Table 1) on the simulator. "
+      "Renders the suite's scenario once into OUT/data (a dataset directory), runs every "
+      "method on those very frames (stage 1 replaced by the ground-truth box), writes all "
+      "results to OUT/results.jsonl and measures them against the ground truth. Prints the "
+      "Table 1 figures per method (RMS of the vertical (v) and horizontal (u) pixel error, "
+      "lost frames) beside the paper's published 0.47 / 0.78 px, and the radial RMS error "
+      "per bin of lateral displacement max(|X|,|Y|) from the rig axis, with each method's "
+      "improvement over the first one per bin. Writes OUT/experiment.json (every figure, "
+      "timing) and PNG figures: error_vs_displacement.png, depth_map.png (Fig. 3), "
+      "midline_horizontal/vertical.png (Fig. 4), center_overlay.png and "
+      "center_overlay_drogue.png (Fig. 5), frame_debug/ (the pipeline's debug pictures) of "
+      "the frame with the largest displacement; the charts need gnuplot (skipped with a "
+      "note without it). Progress on stderr.");
+  sub->add_option("--out", args->options.out_dir, "Output directory (created)")
+      ->capture_default_str();
+  std::string names;
+  for (const std::string& n : CenterMethodNames()) names += (names.empty() ? "" : ", ") + n;
+  sub->add_option("--methods", args->options.methods,
+                  "Comma-separated center methods, the first one the reference of the "
+                  "improvement ratios (known: " + names + ")")
+      ->delimiter(',')
+      ->capture_default_str();
+  sub->add_option("--frames-per-group", args->options.frames_per_group,
+                  "Frames sampled evenly from each group of 10 scenario frames (1..10)")
+      ->capture_default_str();
+  sub->add_option("--suite", args->options.suite,
+                  "Scenario: paper (10 groups of horizontal/vertical sweeps at 1850..2150 mm, "
+                  "100 frames) or hard (40 frames: attitude +-15 deg, 1.5..4 m, strong noise, "
+                  "blur, light changes); any named scenario of `drogue render` works")
+      ->capture_default_str();
+  sub->add_option("--seed", args->options.seed, "Seed of the scenario's noise and random poses")
+      ->capture_default_str();
+  sub->add_flag("--no-plots", [args](int) { args->options.plots = false; },
+                "Write no PNG figures");
+  sub->add_flag("--json", args->json, "Print experiment.json on stdout instead of the tables");
+  sub->callback([args] { RunExperimentCommand(*args); });
+}
+
+}  // namespace drogue
