@@ -87,18 +87,22 @@ std::vector<Detection> ScanImage(const BoostedModel& model, const DetectorOption
   for (double f = options.min_box_px / (s * kObjectPx); f * kObjectPx * s <= options.max_box_px;
        f *= options.scale_step) {
     const cv::Size level_size(cvRound(gray.cols / f), cvRound(gray.rows / f));
-    if (level_size.width < kWindowPx || level_size.height < kWindowPx) break;
+    if (level_size.width < kObjectPx || level_size.height < kObjectPx) break;
     cv::Mat level;
     cv::resize(gray, level, level_size, 0, 0, f > 1 ? cv::INTER_AREA : cv::INTER_LINEAR);
     const double fx = static_cast<double>(gray.cols) / level_size.width;
     const double fy = static_cast<double>(gray.rows) / level_size.height;
+    // Border replicated by the window's margin, so that a drogue touching the border can
+    // still sit in the center of a window (training crops replicate the border too).
+    cv::copyMakeBorder(level, level, kMarginPx, kMarginPx, kMarginPx, kMarginPx,
+                       cv::BORDER_REPLICATE);
     const std::vector<cv::Mat> channels = ComputeChannels(level);
     const int stride = static_cast<int>(channels[0].step1());
     const FeatureLayout layout = MakeFeatureLayout(stride);
     std::vector<const float*> planes;
     for (const cv::Mat& channel : channels) planes.push_back(channel.ptr<float>());
-    for (int y0 = 0; y0 + kWindowPx <= level_size.height; y0 += options.stride_px) {
-      for (int x0 = 0; x0 + kWindowPx <= level_size.width; x0 += options.stride_px) {
+    for (int y0 = 0; y0 + kWindowPx <= level.rows; y0 += options.stride_px) {
+      for (int x0 = 0; x0 + kWindowPx <= level.cols; x0 += options.stride_px) {
         ++scanned;
         const int base = y0 * stride + x0;
         const auto feature = [&](int f_index) {
@@ -106,8 +110,7 @@ std::vector<Detection> ScanImage(const BoostedModel& model, const DetectorOption
         };
         float score = 0;
         if (!model.Score(feature, &score) || score < options.score_threshold) continue;
-        detections.push_back({cv::Rect2d((x0 + kMarginPx) * fx, (y0 + kMarginPx) * fy,
-                                         kObjectPx * fx, kObjectPx * fy),
+        detections.push_back({cv::Rect2d(x0 * fx, y0 * fy, kObjectPx * fx, kObjectPx * fy),
                               score});
       }
     }

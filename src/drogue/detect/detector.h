@@ -37,7 +37,11 @@ struct DetectorOptions {
   double max_box_px = 900;       // largest outline box side searched, full px (≈ 0.75 m)
   double scale_step = 1.1892;    // size ratio of consecutive pyramid levels (2^(1/4))
   int stride_px = 2;             // window step, pyramid-level px
-  double score_threshold = 0;    // boosted score a window needs (0 = boosting decision)
+  // Boosted score a window needs (0 = the boosting decision). Chosen for recall on 50
+  // validation renders (seed 2000003, held-out backgrounds; not the evaluation seed) of the
+  // committed model: every drogue scored >= 31.2 there, and 2 of 22 false detections
+  // scored above 20 (the highest 26.6).
+  double score_threshold = 20;
   double nms_iou = 0.3;          // a box overlapping a better one above this IoU is dropped
   int max_detections = 10;       // detections returned at most, count
 

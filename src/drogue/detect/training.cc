@@ -57,12 +57,6 @@ void AddRandomNegatives(const cv::Mat& gray, const std::optional<cv::Rect2d>& bo
 
 }  // namespace
 
-const std::vector<std::string>& TrainingBackgrounds() {
-  static const std::vector<std::string> names = {"building.jpg", "home.jpg", "stuff.jpg",
-                                                 "fruits.jpg", "baboon.jpg"};
-  return names;
-}
-
 const std::vector<std::string>& HeldOutBackgrounds() {
   static const std::vector<std::string> names = {"aero1.jpg", "board.jpg", "graf1.png",
                                                  "leuvenA.jpg", "messi5.jpg"};
@@ -99,7 +93,7 @@ DetectorScene RenderDetectorScene(const SceneOptions& options, bool with_drogue,
   DrogueModel model;
   model.texture_seed = rng.next();
 
-  const std::vector<std::string>& photos = held_out ? HeldOutBackgrounds() : TrainingBackgrounds();
+  const std::vector<std::string>& photos = held_out ? HeldOutBackgrounds() : TrainingPhotos();
   BackgroundOptions background;
   const int pick = rng.uniform(0, static_cast<int>(photos.size()) + 1);
   background.image = pick < static_cast<int>(photos.size()) ? photos[pick] : "";
@@ -193,6 +187,9 @@ void DetectorTrainingOptions::Check() const {
   CheckInput(random_negatives_per_image >= 1,
              "DetectorTrainingOptions.random_negatives_per_image must be >= 1");
   CheckInput(bootstrap_rounds >= 0, "DetectorTrainingOptions.bootstrap_rounds must be >= 0");
+  for (double scale : photo_scales) {
+    CheckInput(scale > 0, "DetectorTrainingOptions.photo_scales must be > 0");
+  }
   CheckInput(hard_negatives_per_round >= 1,
              "DetectorTrainingOptions.hard_negatives_per_round must be >= 1");
 }
@@ -234,8 +231,13 @@ BoostedModel TrainDetector(const DetectorTrainingOptions& options,
   for (const std::string& name : TrainingPhotos()) {
     const cv::Mat photo = cv::imread(OpenCvSamplesDir() + "/" + name, cv::IMREAD_GRAYSCALE);
     if (photo.empty()) continue;  // opencv-doc may lack a file; training goes on without it
-    images.push_back(photo);
-    boxes.push_back(std::nullopt);
+    // At its own size and enlarged: finer structures at drogue scale.
+    for (const double scale : options.photo_scales) {
+      cv::Mat scaled;
+      cv::resize(photo, scaled, {}, scale, scale, scale > 1 ? cv::INTER_LINEAR : cv::INTER_AREA);
+      images.push_back(scaled);
+      boxes.push_back(std::nullopt);
+    }
   }
   report->render_seconds = timer.ElapsedMs() / 1000;
 
@@ -303,59 +305,34 @@ DetectorEvaluation EvaluateDetector(const DetectorEvaluationOptions& options,
                                     const Detector& detector) {
   options.Check();
   DetectorEvaluation evaluation;
-  double total_ms = 0;
-  int timed = 0;
-  double iou_sum = 0;
-  int best_matched = 0;
-  const auto timed_detect = [&](const cv::Mat& image) {
-    Timer timer;
-    DetectionResult result = detector.Detect(image);
-    const double ms = timer.ElapsedMs();
-    total_ms += ms;
-    ++timed;
-    evaluation.max_detect_ms = std::max(evaluation.max_detect_ms, ms);
-    return result;
+  const auto record = [&](EvaluatedImage::Kind kind, const std::string& name,
+                          const DetectionResult& result, const std::optional<cv::Rect2d>& box) {
+    EvaluatedImage image{kind, name, {}, {}};
+    for (const Detection& d : result.detections) {
+      image.scores.push_back(d.score);
+      image.ious.push_back(box ? IntersectionOverUnion(d.box_full_px, *box) : 0.0);
+    }
+    evaluation.images.push_back(std::move(image));
   };
   {
-    Progress progress("detector: evaluating on held-out renders",
-                      options.positive_renders + options.negative_renders);
-    for (int i = 0; i < options.positive_renders + options.negative_renders; ++i) {
+    const int total = options.positive_renders + options.negative_renders;
+    Progress progress("detector: evaluating on held-out renders", total);
+    double total_ms = 0;
+    for (int i = 0; i < total; ++i) {
       const bool with_drogue = i < options.positive_renders;
       const DetectorScene scene =
           RenderDetectorScene(options.scenes, with_drogue, true, options.seed, i);
-      const DetectionResult result = timed_detect(scene.left_gray_full);
-      if (!with_drogue) {
-        ++evaluation.negative_renders;
-        evaluation.negative_render_false_positives += static_cast<int>(result.detections.size());
-      } else {
-        ++evaluation.positive_renders;
-        bool matched = false;
-        for (size_t k = 0; k < result.detections.size(); ++k) {
-          const double iou =
-              IntersectionOverUnion(result.detections[k].box_full_px, *scene.box_full_px);
-          if (!matched && iou >= options.min_iou) {
-            matched = true;
-            iou_sum += iou;
-            best_matched += k == 0;
-          } else {
-            ++evaluation.false_positives;
-          }
-        }
-        evaluation.true_positives += matched;
-      }
+      Timer timer;
+      const DetectionResult result = detector.Detect(scene.left_gray_full);
+      const double ms = timer.ElapsedMs();
+      total_ms += ms;
+      evaluation.max_detect_ms = std::max(evaluation.max_detect_ms, ms);
+      record(with_drogue ? EvaluatedImage::Kind::kDrogueRender : EvaluatedImage::Kind::kEmptyRender,
+             "render " + std::to_string(i), result, scene.box_full_px);
       progress.Update(i + 1);
     }
+    evaluation.mean_detect_ms = total > 0 ? total_ms / total : 0;
   }
-  evaluation.mean_detect_ms = timed > 0 ? total_ms / timed : 0;
-  if (evaluation.positive_renders > 0) {
-    evaluation.recall = double(evaluation.true_positives) / evaluation.positive_renders;
-    evaluation.best_detection_recall = double(best_matched) / evaluation.positive_renders;
-  }
-  const int claimed = evaluation.true_positives + evaluation.false_positives;
-  evaluation.precision = claimed > 0 ? double(evaluation.true_positives) / claimed : 0;
-  evaluation.mean_matched_iou =
-      evaluation.true_positives > 0 ? iou_sum / evaluation.true_positives : 0;
-
   if (!options.photo_dir.empty()) {
     std::vector<std::string> names;
     for (const auto& entry : std::filesystem::directory_iterator(options.photo_dir)) {
@@ -364,25 +341,80 @@ DetectorEvaluation EvaluateDetector(const DetectorEvaluationOptions& options,
     }
     std::sort(names.begin(), names.end());
     const std::vector<std::string>& training = TrainingPhotos();
-    for (const std::string& name : names) {
-      const cv::Mat photo = cv::imread(options.photo_dir + "/" + name, cv::IMREAD_GRAYSCALE);
+    Progress progress("detector: scanning photographs", static_cast<int>(names.size()));
+    for (size_t i = 0; i < names.size(); ++i) {
+      const cv::Mat photo = cv::imread(options.photo_dir + "/" + names[i], cv::IMREAD_GRAYSCALE);
+      progress.Update(static_cast<int>(i) + 1);
       if (photo.empty()) continue;
       // A photo larger than a camera frame is first shrunk to fit one (chessboard.png is
       // 3595×3723), so that the enlarged image stays of a frame's order.
       constexpr double kFrameWidthPx = 1936, kFrameHeightPx = 1456;
-      const double shrink = std::min({1.0, kFrameWidthPx / photo.cols, kFrameHeightPx / photo.rows});
+      const double shrink =
+          std::min({1.0, kFrameWidthPx / photo.cols, kFrameHeightPx / photo.rows});
       cv::Mat fitted = photo, enlarged;
       if (shrink < 1) cv::resize(photo, fitted, {}, shrink, shrink, cv::INTER_AREA);
       cv::resize(fitted, enlarged, {}, options.photo_scale, options.photo_scale,
                  cv::INTER_NEAREST);
-      PhotoFalsePositives entry;
-      entry.name = name;
-      entry.used_in_training = std::find(training.begin(), training.end(), name) != training.end();
-      entry.false_positives = static_cast<int>(detector.Detect(enlarged).detections.size());
-      evaluation.photos.push_back(entry);
+      const bool in_training = std::find(training.begin(), training.end(), names[i]) !=
+                               training.end();
+      record(in_training ? EvaluatedImage::Kind::kTrainingPhoto
+                         : EvaluatedImage::Kind::kHeldOutPhoto,
+             names[i], detector.Detect(enlarged), std::nullopt);
     }
   }
   return evaluation;
+}
+
+DetectorMetrics MetricsAt(const DetectorEvaluation& evaluation, double score_threshold,
+                          double min_iou) {
+  using Kind = EvaluatedImage::Kind;
+  DetectorMetrics m;
+  m.score_threshold = score_threshold;
+  int best_matched = 0, empty_fp = 0, held_out_fp = 0, training_fp = 0;
+  double iou_sum = 0;
+  for (const EvaluatedImage& image : evaluation.images) {
+    int kept = 0;
+    bool matched = false;
+    for (size_t k = 0; k < image.scores.size(); ++k) {
+      if (image.scores[k] < score_threshold) continue;
+      ++kept;
+      if (image.kind != Kind::kDrogueRender) continue;
+      if (!matched && image.ious[k] >= min_iou) {
+        matched = true;
+        iou_sum += image.ious[k];
+        best_matched += kept == 1;
+      } else {
+        ++m.false_positives;
+      }
+    }
+    switch (image.kind) {
+      case Kind::kDrogueRender:
+        ++m.drogue_renders;
+        m.true_positives += matched;
+        break;
+      case Kind::kEmptyRender:
+        ++m.empty_renders;
+        empty_fp += kept;
+        break;
+      case Kind::kHeldOutPhoto:
+        ++m.held_out_photos;
+        held_out_fp += kept;
+        break;
+      case Kind::kTrainingPhoto:
+        ++m.training_photos;
+        training_fp += kept;
+        break;
+    }
+  }
+  const auto ratio = [](double a, int b) { return b > 0 ? a / b : 0.0; };
+  m.recall = ratio(m.true_positives, m.drogue_renders);
+  m.precision = ratio(m.true_positives, m.true_positives + m.false_positives);
+  m.best_detection_recall = ratio(best_matched, m.drogue_renders);
+  m.mean_matched_iou = ratio(iou_sum, m.true_positives);
+  m.empty_render_false_positives_per_image = ratio(empty_fp, m.empty_renders);
+  m.held_out_photo_false_positives_per_image = ratio(held_out_fp, m.held_out_photos);
+  m.training_photo_false_positives_per_image = ratio(training_fp, m.training_photos);
+  return m;
 }
 
 }  // namespace drogue

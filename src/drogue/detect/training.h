@@ -4,15 +4,16 @@
 // - positives: renders of the drogue (sim/renderer.h, PaperRig, 1936×1456) at random poses:
 //   distance min..max_distance_mm, lateral position anywhere the whole drogue stays inside
 //   both images, yaw/pitch up to ±max_attitude_deg, any roll, random lighting, sensor blur,
-//   noise and gain, drogue texture and a background from kTrainingBackgrounds (photos) or a
-//   procedural texture. From each render's reduced left image, `jitters` crops of the
+//   noise and gain, drogue texture and a background from TrainingPhotos() or a procedural
+//   texture. From each render's reduced left image, `jitters` crops of the
 //   outline box with small random shifts and scale changes, each also mirrored;
 // - negatives: renders without the drogue, windows of the positive renders away from the
 //   drogue (IoU <= kNegativeIou: background and badly placed windows), and the opencv-doc
-//   photographs of kTrainingPhotos scanned as reduced images; random windows first, then
+//   photographs of TrainingPhotos() scanned as reduced images at their size and enlarged
+//   twice; random windows first, then
 //   `bootstrap_rounds` rounds of hard negatives (false detections of the current model).
 // Held out for evaluation: other seeds (hence poses), the backgrounds of
-// kHeldOutBackgrounds, and every opencv-doc photograph not in kTrainingPhotos.
+// HeldOutBackgrounds(), and every opencv-doc photograph not in TrainingPhotos().
 #pragma once
 
 #include <cstdint>
@@ -29,11 +30,10 @@ namespace drogue {
 
 constexpr double kNegativeIou = 0.3;   // windows overlapping the drogue less are negatives
 
-// Backgrounds (file names in the opencv-doc sample directory) of training and of held-out
-// renders, and the photographs used as training negatives.
-const std::vector<std::string>& TrainingBackgrounds();
-const std::vector<std::string>& HeldOutBackgrounds();
+// File names in the opencv-doc sample directory: the photographs of training (render
+// backgrounds and negatives) and the backgrounds of held-out renders (disjoint).
 const std::vector<std::string>& TrainingPhotos();
+const std::vector<std::string>& HeldOutBackgrounds();
 
 struct SceneOptions {
   double min_distance_mm = 1500;      // rim center distance range, mm
@@ -50,8 +50,9 @@ struct DetectorScene {
   std::optional<cv::Rect2d> box_full_px;  // none without the drogue
 };
 
-// Scene `index` of the stream keyed by (seed, held_out): held-out scenes draw backgrounds
-// from HeldOutBackgrounds() and other procedural seeds. Deterministic.
+// Scene `index` of the stream keyed by (seed, held_out): training scenes draw backgrounds
+// from TrainingPhotos(), held-out ones from HeldOutBackgrounds(), both sometimes a
+// procedural texture (of other seeds). Deterministic.
 DetectorScene RenderDetectorScene(const SceneOptions& options, bool with_drogue, bool held_out,
                                   std::uint64_t seed, int index);
 
@@ -65,12 +66,14 @@ void CropWindowFeatures(const cv::Mat& gray, cv::Point2d center_px, double objec
 struct DetectorTrainingOptions {
   std::uint64_t seed = 1;             // seed of every random draw
   SceneOptions scenes;
-  int positive_renders = 160;         // renders with the drogue, count
-  int negative_renders = 24;          // renders without the drogue, count
+  int positive_renders = 200;         // renders with the drogue, count
+  int negative_renders = 16;          // renders without the drogue, count
   int jitters = 3;                    // crops per positive render (each also mirrored)
   double jitter_shift = 0.05;         // largest crop center shift, fraction of box side
   double jitter_scale = 0.1;          // largest crop size change, fraction (the scan's
                                       // pyramid step is 19%)
+  std::vector<double> photo_scales = {1, 2};  // sizes at which TrainingPhotos() are
+                                             // negatives (empty: none), factor
   int random_negatives_per_image = 150;  // random negative windows per image, count
   int bootstrap_rounds = 2;           // hard-negative mining rounds, count
   int hard_negatives_per_round = 6000;   // most hard negatives added per round, count
@@ -106,24 +109,18 @@ struct DetectorEvaluationOptions {
   void Check() const;
 };
 
-struct PhotoFalsePositives {
-  std::string name;
-  bool used_in_training = false;
-  int false_positives = 0;
+// What the detector returned on one evaluation image.
+struct EvaluatedImage {
+  enum class Kind { kDrogueRender, kEmptyRender, kHeldOutPhoto, kTrainingPhoto };
+  Kind kind = Kind::kDrogueRender;
+  std::string name;                   // photo file name, or "render N"
+  std::vector<double> scores;         // of the detections, best first
+  std::vector<double> ious;           // IoU of each with the drogue's box (0 without one)
 };
 
 struct DetectorEvaluation {
-  int positive_renders = 0;
-  int true_positives = 0;             // renders whose drogue a detection matched
-  int false_positives = 0;            // unmatched detections on positive renders
-  double recall = 0;                  // true_positives / positive_renders
-  double precision = 0;               // TP / (TP + FP), over the positive renders
-  double best_detection_recall = 0;   // renders whose best-scored detection matched
-  double mean_matched_iou = 0;
-  int negative_renders = 0;
-  int negative_render_false_positives = 0;
-  std::vector<PhotoFalsePositives> photos;
-  double mean_detect_ms = 0;          // Detect() on 1936×1456 left images
+  std::vector<EvaluatedImage> images;
+  double mean_detect_ms = 0;          // Detect() on the 1936×1456 renders
   double max_detect_ms = 0;
 };
 
@@ -131,5 +128,28 @@ struct DetectorEvaluation {
 // (none contains a drogue: every detection there is a false positive). Progress on stderr.
 DetectorEvaluation EvaluateDetector(const DetectorEvaluationOptions& options,
                                     const Detector& detector);
+
+// The figures of an evaluation for detections scoring >= score_threshold (at or above the
+// detector's own threshold). A drogue render is a true positive when a detection has
+// IoU >= min_iou with its box (the first such detection); every other detection is a false
+// positive.
+struct DetectorMetrics {
+  double score_threshold = 0;
+  int drogue_renders = 0;
+  int true_positives = 0;
+  int false_positives = 0;            // on drogue renders
+  double recall = 0;                  // true_positives / drogue_renders
+  double precision = 0;               // TP / (TP + FP) on drogue renders
+  double best_detection_recall = 0;   // drogue renders whose best detection matched
+  double mean_matched_iou = 0;
+  int empty_renders = 0;
+  double empty_render_false_positives_per_image = 0;
+  int held_out_photos = 0;
+  double held_out_photo_false_positives_per_image = 0;
+  int training_photos = 0;
+  double training_photo_false_positives_per_image = 0;
+};
+DetectorMetrics MetricsAt(const DetectorEvaluation& evaluation, double score_threshold,
+                          double min_iou);
 
 }  // namespace drogue

@@ -12,7 +12,8 @@ TEST(TrainDetector, IsDeterministicForASeed) {
   options.seed = 11;
   options.scenes.supersampling = 1;
   options.positive_renders = 1;
-  options.negative_renders = 0;
+  options.negative_renders = 1;
+  options.photo_scales = {};  // renders only: fast
   options.random_negatives_per_image = 20;
   options.bootstrap_rounds = 1;
   options.boost.num_trees = 6;

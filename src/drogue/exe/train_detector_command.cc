@@ -2,8 +2,10 @@
 // the boosted detector (detect/training.h) and writes the model; then, or with
 // --evaluate-only for an existing model, measures it on held-out renders and photographs
 // and times detection and tracking on 1936×1456 frames.
+#include <algorithm>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -28,6 +30,7 @@ struct TrainDetectorArgs {
   DetectorTrainingOptions training;
   DetectorEvaluationOptions evaluation;
   int tracking_frames = 20;
+  std::vector<double> thresholds = {10, 20, 30};
 };
 
 // Times DrogueTracker::Update on the first frames of the `sequence` scenario, fed the true
@@ -83,41 +86,50 @@ void Run(const TrainDetectorArgs& args) {
   if (!args.no_evaluate) {
     DetectorOptions detector_options;
     detector_options.model_path = model_path;
+    const double default_threshold = detector_options.score_threshold;
+    std::vector<double> thresholds = args.thresholds;
+    thresholds.push_back(default_threshold);
+    std::sort(thresholds.begin(), thresholds.end());
+    thresholds.erase(std::unique(thresholds.begin(), thresholds.end()), thresholds.end());
+    detector_options.score_threshold = thresholds.front();  // the others filter its output
     const std::unique_ptr<Detector> detector = CreateDetector(detector_options);
     const DetectorEvaluation e = EvaluateDetector(args.evaluation, *detector);
-    nlohmann::json photos = nlohmann::json::array();
-    int held_out_photos = 0, held_out_fp = 0, training_fp = 0;
-    for (const PhotoFalsePositives& p : e.photos) {
-      photos.push_back({{"name", p.name}, {"training", p.used_in_training},
-                        {"false_positives", p.false_positives}});
-      if (p.used_in_training) {
-        training_fp += p.false_positives;
-      } else {
-        ++held_out_photos;
-        held_out_fp += p.false_positives;
+    nlohmann::json metrics = nlohmann::json::array();
+    for (double threshold : thresholds) {
+      const DetectorMetrics m = MetricsAt(e, threshold, args.evaluation.min_iou);
+      metrics.push_back(
+          {{"score_threshold", threshold},
+           {"default", threshold == default_threshold},
+           {"drogue_renders", m.drogue_renders},
+           {"true_positives", m.true_positives},
+           {"false_positives", m.false_positives},
+           {"recall", m.recall},
+           {"precision", m.precision},
+           {"best_detection_recall", m.best_detection_recall},
+           {"mean_matched_iou", m.mean_matched_iou},
+           {"empty_renders", m.empty_renders},
+           {"empty_render_false_positives_per_image", m.empty_render_false_positives_per_image},
+           {"held_out_photos", m.held_out_photos},
+           {"held_out_photo_false_positives_per_image",
+            m.held_out_photo_false_positives_per_image},
+           {"training_photos", m.training_photos},
+           {"training_photo_false_positives_per_image",
+            m.training_photo_false_positives_per_image}});
+    }
+    nlohmann::json photo_false_positives = nlohmann::json::object();
+    for (const EvaluatedImage& image : e.images) {
+      const auto count = std::count_if(image.scores.begin(), image.scores.end(),
+                                       [&](double s) { return s >= default_threshold; });
+      if (image.kind != EvaluatedImage::Kind::kDrogueRender && count > 0) {
+        photo_false_positives[image.name] = count;
       }
     }
-    const int training_photos = static_cast<int>(e.photos.size()) - held_out_photos;
     out["evaluation"] = {
         {"model", model_path.empty() ? DefaultDetectorModelPath() : model_path},
         {"seed", args.evaluation.seed},
         {"min_iou", args.evaluation.min_iou},
-        {"positive_renders", e.positive_renders},
-        {"true_positives", e.true_positives},
-        {"false_positives", e.false_positives},
-        {"recall", e.recall},
-        {"precision", e.precision},
-        {"best_detection_recall", e.best_detection_recall},
-        {"mean_matched_iou", e.mean_matched_iou},
-        {"negative_renders", e.negative_renders},
-        {"negative_render_false_positives", e.negative_render_false_positives},
-        {"held_out_photos", held_out_photos},
-        {"held_out_photo_false_positives_per_image",
-         held_out_photos > 0 ? double(held_out_fp) / held_out_photos : 0.0},
-        {"training_photos", training_photos},
-        {"training_photo_false_positives_per_image",
-         training_photos > 0 ? double(training_fp) / training_photos : 0.0},
-        {"photos", photos},
+        {"metrics", metrics},
+        {"false_positives_at_default_threshold", photo_false_positives},
         {"mean_detect_ms", e.mean_detect_ms},
         {"max_detect_ms", e.max_detect_ms}};
     if (args.tracking_frames > 1) out["tracking"] = TimeTracking(args.tracking_frames);
@@ -162,6 +174,10 @@ void AddTrainDetectorCommand(CLI::App& app) {
                   "Held-out renders without the drogue")->capture_default_str();
   cmd->add_option("--photos", args->evaluation.photo_dir,
                   "Directory of photographs without a drogue ('' = none)")
+      ->capture_default_str();
+  cmd->add_option("--thresholds", args->thresholds,
+                  "Score thresholds to report besides the detector's default")
+      ->delimiter(',')
       ->capture_default_str();
   cmd->add_option("--tracking-frames", args->tracking_frames,
                   "Frames of the 'sequence' scenario for the tracking time (0 = skip)")
