@@ -82,20 +82,24 @@ bool PlotMidlineFit(const std::string& dir, const std::string& name, const std::
   }
   const DoubleGaussian& g = midline.fit.model;
   auto num = [](double x) { return std::to_string(x); };
-  std::string script = "set title '" + title + "'\nset xlabel 'position along the midline, cells'\n"
+  const std::string shown = midline.fit.success ? title : title + " (fit failed: " + midline.fit.message + ")";
+  std::string script = "set title '" + shown + "'\nset xlabel 'position along the midline, cells'\n"
                        "set ylabel 'depth, mm (0: no point)'\nset grid\nset samples 1000\n"
                        "f(x) = " + num(g.offset) + " + " + num(g.amplitude1) + "*exp(-(x-(" +
                        num(g.mean1) + "))**2/(2*" + num(g.sigma1) + "**2)) + " +
                        num(g.amplitude2) + "*exp(-(x-(" + num(g.mean2) + "))**2/(2*" +
                        num(g.sigma2) + "**2))\n";
-  const RingEdges& e = midline.edges_cells;
-  for (double edge : {e.e1, e.e2, e.e3, e.e4}) {
-    script += "set arrow from " + num(edge) + ", graph 0 to " + num(edge) +
-              ", graph 1 nohead lc rgb 'red' dt 2\n";
+  std::string plot = "plot '" + name + ".dat' using 1:2 with points pt 7 ps 0.6 title 'depth samples'";
+  if (midline.fit.success) {
+    const RingEdges& e = midline.edges_cells;
+    for (double edge : {e.e1, e.e2, e.e3, e.e4}) {
+      script += "set arrow from " + num(edge) + ", graph 0 to " + num(edge) +
+                ", graph 1 nohead lc rgb 'red' dt 2\n";
+    }
+    plot += ", f(x) with lines lw 2 title 'double Gaussian fit', NaN with lines lc rgb 'red' "
+            "dt 2 title 'ring edges'";
   }
-  script += "plot '" + name + ".dat' using 1:2 with points pt 7 ps 0.6 title 'depth samples'";
-  if (midline.fit.success) script += ", f(x) with lines lw 2 title 'double Gaussian fit'";
-  script += ", NaN with lines lc rgb 'red' dt 2 title 'ring edges'\n";
+  script += plot + "\n";
   return RunGnuplot(dir, name, data, script);
 }
 
