@@ -13,24 +13,19 @@ namespace {
 
 enum class Axis { kHorizontal, kVertical };
 
-// Stage-2 profile: per cell along the midline, the mean non-zero depth of the band.
+// Stage-2 profile: the depth map averaged over a (2b+1)^2 box of cells, zeros included (an
+// occupancy-weighted depth, which a sparse map needs: a single cell is mostly empty), read
+// along the middle row or column.
 std::vector<cv::Point2d> DepthMapProfile(const cv::Mat& depth_mm, Axis axis, int band_cells) {
+  cv::Mat smooth;
+  cv::boxFilter(depth_mm, smooth, CV_64F, cv::Size(2 * band_cells + 1, 2 * band_cells + 1),
+                cv::Point(-1, -1), true, cv::BORDER_CONSTANT);
   const bool horizontal = axis == Axis::kHorizontal;
-  const int length = horizontal ? depth_mm.cols : depth_mm.rows;
-  const int middle = (horizontal ? depth_mm.rows : depth_mm.cols) / 2;
+  const int length = horizontal ? smooth.cols : smooth.rows;
+  const int middle = (horizontal ? smooth.rows : smooth.cols) / 2;
   std::vector<cv::Point2d> samples;
   for (int i = 0; i < length; ++i) {
-    double sum = 0;
-    int count = 0;
-    for (int k = std::max(0, middle - band_cells);
-         k <= std::min((horizontal ? depth_mm.rows : depth_mm.cols) - 1, middle + band_cells); ++k) {
-      const double z = horizontal ? depth_mm.at<double>(k, i) : depth_mm.at<double>(i, k);
-      if (z > 0) {
-        sum += z;
-        ++count;
-      }
-    }
-    samples.emplace_back(i, count > 0 ? sum / count : 0.0);
+    samples.emplace_back(i, horizontal ? smooth.at<double>(middle, i) : smooth.at<double>(i, middle));
   }
   return samples;
 }
@@ -131,8 +126,7 @@ CenterResult PaperCenterEstimator::Estimate(const CenterInput& input) const {
   }
   if (options_.stage3) {
     // Stage 3: dense midline points through the stage-2 center, image-gradient edges.
-    cv::Mat smooth;
-    cv::GaussianBlur(input.roi.left, smooth, cv::Size(), 1.0);
+    const cv::Mat& image = input.roi.left;  // FindSubpixelEdges smooths the profile itself
     const cv::Point2d center_local = center_rect - cv::Point2d(depth.origin_px);
     cv::Point2d refined = center_rect;
     for (Axis axis : {Axis::kHorizontal, Axis::kVertical}) {
@@ -148,8 +142,8 @@ CenterResult PaperCenterEstimator::Estimate(const CenterInput& input) const {
         return result;
       }
       const LineProfile profile =
-          horizontal ? SampleLine(smooth, {0, center_local.y}, {smooth.cols - 1.0, center_local.y}, 1)
-                     : SampleLine(smooth, {center_local.x, 0}, {center_local.x, smooth.rows - 1.0}, 1);
+          horizontal ? SampleLine(image, {0, center_local.y}, {image.cols - 1.0, center_local.y}, 1)
+                     : SampleLine(image, {center_local.x, 0}, {center_local.x, image.rows - 1.0}, 1);
       const RingEdges snapped = SnapToImageEdges(
           *from_points, FindSubpixelEdges(options_.image_edges, profile), options_.edge_search_px);
       line.edges_px = Ordered(snapped) ? snapped : *from_points;

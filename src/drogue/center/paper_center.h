@@ -1,9 +1,11 @@
 // The paper's center estimator: stage 2 (section 2.2) and stage 3 (section 2.3).
 //
-// Stage 2. Along the horizontal and the vertical midline of the ROI's depth map (a band of
-// 2 * band_cells + 1 rows, or columns, around the middle one), each cell's value is the
-// mean non-zero depth of the band at that position, 0 where there is none: the profile
-// crosses the ring cone twice and has two bumps. A double Gaussian is fitted to it
+// Stage 2. Along the horizontal and the vertical midline of the ROI's depth map, the
+// profile is the depth map averaged over (2 * band_cells + 1)^2 cells around each
+// position, zeros included: an occupancy-weighted depth (the paper fits the raw midline,
+// but a map of ~1000 matches over ~150x150 cells is mostly empty, and a least-squares
+// Gaussian then locks onto single cells). The profile crosses the ring cone twice and has
+// two bumps. A double Gaussian is fitted to it
 // (double_gaussian.h), the ring edges X1..X4 (Y1..Y4) are read off at mean -/+ k sigma
 // (ring_edges.h), and eq. 2 gives the center (paper_eq2.h), in rectified left pixels; it is
 // mapped back to raw left pixels exactly.
@@ -38,8 +40,10 @@ struct PaperCenterOptions {
   enum class Weighting { kPrinted, kMirrored, kMidpoint };
   Weighting weighting = Weighting::kPrinted;  // which form of eq. 2
   bool stage3 = true;                // refine with stage 3 (false: the stage-2 result)
-  int band_cells = 2;                // stage 2: half-width of the midline band, cells
-  double edge_sigmas = kBandHalfWidthSigmas;  // stage 2: edges at mean -/+ this * sigma
+  int band_cells = 3;                // stage 2: half-width of the averaging box, cells
+  // Stage 2: edges at mean -/+ this * sigma: the least-squares Gaussian of a flat band
+  // (ring_edges.h), since FitDoubleGaussian is a least-squares fit.
+  double edge_sigmas = kLeastSquaresBandHalfWidthSigmas;
   DoubleGaussianFitOptions fit;      // stage 2 fit
   int x_range_px = 3;                // stage 3: half-width of the horizontal midline band, px
   int y_range_px = 9;                // stage 3: half-width of the vertical midline band, px

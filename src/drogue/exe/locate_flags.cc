@@ -13,6 +13,27 @@ void LocateFlags::Add(CLI::App& cmd) {
   cmd.add_option("--method", options.method, "Center method: " + methods)->capture_default_str();
   cmd.add_option("--features", options.match.num_features, "ORB features per ROI")
       ->capture_default_str();
+  cmd.add_option("--fast-threshold", options.match.fast_threshold,
+                 "FAST corner threshold of the ORB keypoints, gray levels")
+      ->capture_default_str();
+  cmd.add_option_function<std::string>(
+         "--threshold",
+         [this](const std::string& t) {
+           using T = SegmentationOptions::Threshold;
+           if (t == "otsu") {
+             options.segmentation.threshold = T::kOtsu;
+           } else if (t == "none") {
+             options.segmentation.threshold = T::kNone;
+           } else {
+             options.segmentation.threshold = T::kGiven;
+             try {
+               options.segmentation.given_threshold = std::stod(t);
+             } catch (const std::exception&) {
+               throw InputError("--threshold '" + t + "': expected otsu, none or a gray level");
+             }
+           }
+         },
+         "Segmentation threshold t of the ring cone: otsu (default), none, or a gray level");
   cmd.add_option("--min-depth", options.roi.min_depth_mm, "Nearest drogue depth searched, mm")
       ->capture_default_str();
   cmd.add_option("--max-depth", options.roi.max_depth_mm, "Farthest drogue depth searched, mm")

@@ -34,7 +34,14 @@ struct LocateOptions {
   CompensationOptions compensation;
   RoiPairOptions roi;
   SegmentationOptions segmentation;
-  FeatureMatchOptions match;
+  // Rectified ROIs share their rows: only keypoints a few rows apart are compared; the
+  // FAST threshold is lower than ORB's 20 because a drogue's surface has little contrast.
+  FeatureMatchOptions match = [] {
+    FeatureMatchOptions o;
+    o.row_band_px = 2;
+    o.fast_threshold = 8;
+    return o;
+  }();
   RectifiedFilterOptions stereo;    // its disparity range is set per frame from `roi`
   DepthMapOptions depth;
   CenterOptions center;
