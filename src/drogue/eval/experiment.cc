@@ -247,7 +247,8 @@ ExperimentResult RunExperiment(const ExperimentOptions& options,
       sequence.box_from_groundtruth = options.box_from_groundtruth;
       const Timer method_timer;
       if (progress) progress("run " + method, 0, dataset.num_frames());
-      summaries.emplace_back(method, RunSequence(sequence, dataset, writer, [&](int done, int n) {
+      DatasetSource source(dataset);
+      summaries.emplace_back(method, RunSequence(sequence, source, writer, [&](int done, int n) {
                                if (progress) progress("run " + method, done, n);
                              }));
       run_s.push_back(method_timer.ElapsedMs() / 1000);

@@ -1,20 +1,22 @@
-// `drogue track`: the pipeline over a dataset's frames, one JSON line per frame.
+// `drogue track`: the pipeline over a stream of stereo frames, one JSON line per frame.
 #include <cstdio>
 #include <memory>
 #include <string>
 
+#include "drogue/camera/calibration_io.h"
 #include "drogue/dataset/dataset.h"
 #include "drogue/dataset/results.h"
 #include "drogue/exe/commands.h"
 #include "drogue/exe/locate_flags.h"
 #include "drogue/pipeline/sequence.h"
+#include "drogue/util/error.h"
 #include "drogue/util/progress.h"
 
 namespace drogue {
 namespace {
 
 struct TrackArgs {
-  std::string dir;
+  std::string dir, calib, left_video, right_video;
   std::string out = "-";
   LocateFlags flags;
   SequenceOptions sequence;
@@ -22,14 +24,30 @@ struct TrackArgs {
 
 void RunTrack(TrackArgs& args) {
   args.sequence.locate = args.flags.ToOptions();
-  const Dataset dataset = Dataset::Open(args.dir);
+  const bool videos = !args.left_video.empty() || !args.right_video.empty();
+  CheckInput(videos != !args.dir.empty(), "track: give either DIR or --left-video and --right-video");
+  std::optional<Dataset> dataset;
+  std::unique_ptr<FrameSource> source;
+  if (videos) {
+    CheckInput(!args.left_video.empty() && !args.right_video.empty() && !args.calib.empty(),
+               "track: videos need --calib, --left-video and --right-video");
+    auto pair = std::make_unique<VideoPairSource>(ReadStereoRig(args.calib), args.left_video,
+                                                  args.right_video);
+    if (!pair->length_message().empty()) {
+      std::fprintf(stderr, "track: %s\n", pair->length_message().c_str());
+    }
+    source = std::move(pair);
+  } else {
+    dataset = Dataset::Open(args.dir);
+    source = std::make_unique<DatasetSource>(*dataset);
+  }
   ResultsWriter writer(args.out);
-  Progress progress("track", dataset.num_frames());
-  const SequenceSummary summary = RunSequence(args.sequence, dataset, writer,
+  Progress progress("track", std::max(source->num_frames(), 0));
+  const SequenceSummary summary = RunSequence(args.sequence, *source, writer,
                                               [&](int done, int) { progress.Update(done); });
   progress.Finish();
-  std::fprintf(stderr, "track: %d frames, %d lost, %d unreadable\n", summary.frames, summary.lost,
-               summary.skipped);
+  std::fprintf(stderr, "track: %d frames, %d lost, %d unreadable, %d detector runs\n",
+               summary.frames, summary.lost, summary.unreadable, summary.detections);
   for (const auto& [stage, t] : summary.timing) {
     std::fprintf(stderr, "  %-8s median %8.2f ms   p95 %8.2f ms\n", stage.c_str(), t.median_ms,
                  t.p95_ms);
@@ -42,10 +60,15 @@ void AddTrackCommand(CLI::App& app) {
   auto args = std::make_shared<TrackArgs>();
   CLI::App* cmd = app.add_subcommand(
       "track",
-      "Runs the pipeline on every frame of a dataset directory (DIR/calib.yaml, DIR/left/, "
-      "DIR/right/, optional DIR/groundtruth.csv) and writes one JSON line per frame in the "
-      "results format; a summary of lost frames and per-stage times goes to stderr.");
-  cmd->add_option("DIR", args->dir, "Dataset directory")->required();
+      "Runs the whole pipeline (detection, KCF tracking, stages 2-3) on a stream of stereo "
+      "frames: a dataset directory (DIR/calib.yaml, DIR/left/, DIR/right/, optional "
+      "DIR/groundtruth.csv) or two videos with --calib. Writes one JSON line per frame in the "
+      "results format (unreadable frames are lost, with the reason, and the run goes on); a "
+      "summary of lost frames, re-detections and per-stage times goes to stderr.");
+  cmd->add_option("DIR", args->dir, "Dataset directory");
+  cmd->add_option("--calib", args->calib, "Calibration file, for --left-video/--right-video");
+  cmd->add_option("--left-video", args->left_video, "Left video (anything cv::VideoCapture reads)");
+  cmd->add_option("--right-video", args->right_video, "Right video, frame-synchronized");
   cmd->add_option("--out", args->out, "Results file (JSON lines); - for stdout")
       ->capture_default_str();
   cmd->add_flag("--box-from-groundtruth", args->sequence.box_from_groundtruth,

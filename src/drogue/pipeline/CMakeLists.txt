@@ -1,3 +1,3 @@
-drogue_add_module(pipeline SRCS locator.cc debug_images.cc groundtruth_box.cc sequence.cc
-  DEPS drogue_center drogue_depth drogue_match drogue_track drogue_dataset drogue_camera
+drogue_add_module(pipeline SRCS locator.cc debug_images.cc groundtruth_box.cc sequence.cc stage_one.cc
+  DEPS drogue_center drogue_depth drogue_match drogue_detect drogue_track drogue_dataset drogue_camera
        drogue_util ${OpenCV_LIBS})

@@ -2,13 +2,67 @@
 
 #include <algorithm>
 
+#include <opencv2/imgproc.hpp>
+
+#include "drogue/camera/calibration_io.h"
 #include "drogue/pipeline/groundtruth_box.h"
 #include "drogue/util/error.h"
+#include "drogue/util/timer.h"
 
 namespace drogue {
 
+bool DatasetSource::Next(Dataset::Frame& frame) {
+  if (next_ >= dataset_.frame_ids().size()) return false;
+  frame = dataset_.Load(dataset_.frame_ids()[next_++]);
+  return true;
+}
+
+VideoPairSource::VideoPairSource(const StereoRig& rig, const std::string& left_path,
+                                 const std::string& right_path)
+    : rig_(rig), left_path_(left_path), right_path_(right_path) {
+  CheckInput(left_.open(left_path), left_path + ": cannot open video");
+  CheckInput(right_.open(right_path), right_path + ": cannot open video");
+  const int left_count = static_cast<int>(left_.get(cv::CAP_PROP_FRAME_COUNT));
+  const int right_count = static_cast<int>(right_.get(cv::CAP_PROP_FRAME_COUNT));
+  if (left_count > 0 && right_count > 0) {
+    num_frames_ = std::min(left_count, right_count);
+    if (left_count != right_count) {
+      length_message_ = left_path + " has " + std::to_string(left_count) + " frames, " +
+                        right_path + " " + std::to_string(right_count) + ": the run stops at " +
+                        std::to_string(num_frames_);
+    }
+  }
+}
+
+bool VideoPairSource::Next(Dataset::Frame& frame) {
+  cv::Mat left, right;
+  const bool has_left = left_.read(left);
+  const bool has_right = right_.read(right);
+  if (!has_left || !has_right) return false;
+  frame = {};
+  frame.id = next_++;
+  auto gray = [](const cv::Mat& image) {
+    cv::Mat out;
+    if (image.channels() == 1) return image;
+    cv::cvtColor(image, out, cv::COLOR_BGR2GRAY);
+    return out;
+  };
+  frame.left = gray(left);
+  frame.right = gray(right);
+  if (frame.left.size() != rig_.image_size || frame.right.size() != rig_.image_size) {
+    frame.error = "frame " + std::to_string(frame.id) + ": video frames are " +
+                  std::to_string(frame.left.cols) + "x" + std::to_string(frame.left.rows) +
+                  ", the calibration is for " + std::to_string(rig_.image_size.width) + "x" +
+                  std::to_string(rig_.image_size.height);
+    frame.left.release();
+    frame.right.release();
+  }
+  return true;
+}
+
 void SequenceOptions::Check() const {
   locate.Check();
+  stage_one.Check();
   CheckInput(groundtruth_outline_diameter_mm > 0,
              "sequence: groundtruth_outline_diameter_mm must be positive");
   CheckInput(groundtruth_depth_mm >= 0, "sequence: groundtruth_depth_mm must be non-negative");
@@ -26,50 +80,73 @@ StageTiming SummarizeTimes(std::vector<double> times_ms) {
   return {quantile(0.5), quantile(0.95)};
 }
 
-SequenceSummary RunSequence(const SequenceOptions& options, const Dataset& dataset,
+SequenceSummary RunSequence(const SequenceOptions& options, FrameSource& source,
                             ResultsWriter& writer, const std::function<void(int, int)>& on_frame) {
   options.Check();
-  CheckInput(!options.box_from_groundtruth || !dataset.ground_truth().empty(),
-             dataset.dir() + ": --box-from-groundtruth needs groundtruth.csv");
-  // Stage 1 (detection and tracking) is the next step of the pipeline; until it is in,
-  // the runner needs the ground-truth box.
-  CheckInput(options.box_from_groundtruth,
-             "sequence: detection and tracking are not available yet: use --box-from-groundtruth");
-  const Locator locator(options.locate, dataset.rig());
+  const Locator locator(options.locate, source.rig());
+  std::unique_ptr<StageOne> stage_one;
+  if (!options.box_from_groundtruth) stage_one = std::make_unique<StageOne>(options.stage_one);
+  const cv::Rect2d image(0, 0, source.rig().image_size.width, source.rig().image_size.height);
   SequenceSummary summary;
   std::vector<std::pair<std::string, std::vector<double>>> times;
-  const int total = dataset.num_frames();
-  for (int id : dataset.frame_ids()) {
-    const Dataset::Frame frame = dataset.Load(id);
+  auto record = [&](const std::string& stage, double ms) {
+    auto it = std::find_if(times.begin(), times.end(),
+                           [&](const auto& entry) { return entry.first == stage; });
+    if (it == times.end()) it = times.insert(times.end(), {stage, {}});
+    it->second.push_back(ms);
+  };
+  Dataset::Frame frame;
+  while (source.Next(frame)) {
     FrameResult result;
-    result.frame = id;
+    result.frame = frame.id;
     result.method = options.locate.method;
-    const std::optional<GroundTruthRow> truth = dataset.GroundTruthFor(id);
     if (!frame.error.empty()) {
       result.message = frame.error;
-      ++summary.skipped;
-    } else if (!truth) {
-      result.message = "frame " + std::to_string(id) + ": no ground truth for the box";
-      ++summary.skipped;
+      ++summary.unreadable;
     } else {
-      const cv::Rect2d box = GroundTruthBox(dataset.rig(), *truth,
-                                            options.groundtruth_outline_diameter_mm,
-                                            options.groundtruth_depth_mm) &
-                             cv::Rect2d(0, 0, dataset.rig().image_size.width,
-                                        dataset.rig().image_size.height);
-      const LocateResult located = locator.Locate(frame.left, frame.right, box);
-      result = locator.ToFrameResult(id, located);
-      for (const auto& [stage, ms] : located.timing_ms) {
-        auto it = std::find_if(times.begin(), times.end(),
-                               [&](const auto& entry) { return entry.first == stage; });
-        if (it == times.end()) it = times.insert(times.end(), {stage, {}});
-        it->second.push_back(ms);
+      // Stage 1: the box, from the ground truth or from detection and tracking.
+      std::optional<cv::Rect2d> box;
+      std::vector<std::pair<std::string, double>> stage_one_ms;
+      if (options.box_from_groundtruth) {
+        const std::optional<GroundTruthRow> truth = source.GroundTruthFor(frame.id);
+        if (truth) {
+          box = GroundTruthBox(source.rig(), *truth, options.groundtruth_outline_diameter_mm,
+                               options.groundtruth_depth_mm) & image;
+        } else {
+          result.message = "frame " + std::to_string(frame.id) + ": no ground truth for the box";
+        }
+      } else {
+        const StageOneResult found = stage_one->Next(frame.left);
+        summary.detections += found.detected;
+        if (found.detected) stage_one_ms.emplace_back("detect", found.detect_ms);
+        if (found.track_ms > 0) stage_one_ms.emplace_back("track", found.track_ms);
+        if (found.found) box = found.box_full_px;
+        result.message = found.message;
       }
+      if (box && box->area() > 0) {
+        const LocateResult located = locator.Locate(frame.left, frame.right, *box);
+        if (stage_one) stage_one->Feedback(located.success);
+        const std::string stage_one_message = result.message;
+        result = locator.ToFrameResult(frame.id, located);
+        if (!located.success && !stage_one_message.empty()) {
+          result.message = stage_one_message + "; " + result.message;
+        }
+      }
+      // Per-stage times, stage 1 first; "total" covers them all (decode excluded).
+      double stage_one_total = 0;
+      for (const auto& entry : stage_one_ms) stage_one_total += entry.second;
+      result.timing_ms.insert(result.timing_ms.begin(), stage_one_ms.begin(), stage_one_ms.end());
+      if (!result.timing_ms.empty() && result.timing_ms.back().first == "total") {
+        result.timing_ms.back().second += stage_one_total;
+      } else {
+        result.timing_ms.emplace_back("total", stage_one_total);
+      }
+      for (const auto& [stage, ms] : result.timing_ms) record(stage, ms);
     }
     writer.Write(result);
     ++summary.frames;
     if (!result.ok) ++summary.lost;
-    if (on_frame) on_frame(summary.frames, total);
+    if (on_frame) on_frame(summary.frames, source.num_frames());
   }
   for (auto& [stage, list] : times) summary.timing.emplace_back(stage, SummarizeTimes(list));
   return summary;

@@ -1,21 +1,79 @@
-// The sequence runner: the pipeline over every frame of a dataset, one results line each.
+// The sequence runner: the whole pipeline over a stream of stereo frames (a dataset
+// directory or two videos), one results line per frame.
 #pragma once
 
 #include <functional>
-#include <map>
+#include <memory>
+#include <optional>
 #include <string>
 #include <vector>
+
+#include <opencv2/videoio.hpp>
 
 #include "drogue/dataset/dataset.h"
 #include "drogue/dataset/results.h"
 #include "drogue/pipeline/locator.h"
+#include "drogue/pipeline/stage_one.h"
 
 namespace drogue {
 
+// A stream of stereo frames with the rig they were taken with.
+class FrameSource {
+ public:
+  virtual ~FrameSource() = default;
+  virtual const StereoRig& rig() const = 0;
+  // Frames in the stream, or -1 when unknown.
+  virtual int num_frames() const = 0;
+  // The next frame (frame.error says why it could not be read); false at the end.
+  virtual bool Next(Dataset::Frame& frame) = 0;
+  // Ground truth of a frame, where the source has it.
+  virtual std::optional<GroundTruthRow> GroundTruthFor(int id) const = 0;
+};
+
+// The frames of a dataset directory, in frame order.
+class DatasetSource : public FrameSource {
+ public:
+  explicit DatasetSource(const Dataset& dataset) : dataset_(dataset) {}
+  const StereoRig& rig() const override { return dataset_.rig(); }
+  int num_frames() const override { return dataset_.num_frames(); }
+  bool Next(Dataset::Frame& frame) override;
+  std::optional<GroundTruthRow> GroundTruthFor(int id) const override {
+    return dataset_.GroundTruthFor(id);
+  }
+
+ private:
+  const Dataset& dataset_;
+  std::size_t next_ = 0;
+};
+
+// Two synchronized videos (cv::VideoCapture), frames numbered from 0, converted to gray.
+// Throws InputError naming the file when a video cannot be opened. The stream ends when
+// either video ends (a length difference is reported by `length_message`).
+class VideoPairSource : public FrameSource {
+ public:
+  VideoPairSource(const StereoRig& rig, const std::string& left_path,
+                  const std::string& right_path);
+  const StereoRig& rig() const override { return rig_; }
+  int num_frames() const override { return num_frames_; }
+  bool Next(Dataset::Frame& frame) override;
+  std::optional<GroundTruthRow> GroundTruthFor(int) const override { return std::nullopt; }
+  // Non-empty when the two videos report different frame counts.
+  const std::string& length_message() const { return length_message_; }
+
+ private:
+  StereoRig rig_;
+  std::string left_path_, right_path_;
+  cv::VideoCapture left_, right_;
+  int num_frames_ = -1;
+  int next_ = 0;
+  std::string length_message_;
+};
+
 struct SequenceOptions {
   LocateOptions locate;
+  StageOneOptions stage_one;
   // Stage 1 replaced by a box around the ground-truth drogue (pipeline/groundtruth_box.h):
-  // runs stages 2-3 alone. Needs DIR/groundtruth.csv.
+  // runs stages 2-3 alone. Needs ground truth.
   bool box_from_groundtruth = false;
   double groundtruth_outline_diameter_mm = 240;  // of that box's circle, mm
   double groundtruth_depth_mm = 120;             // rim plane to center, mm
@@ -30,16 +88,16 @@ struct StageTiming {
 
 struct SequenceSummary {
   int frames = 0;
-  int lost = 0;              // status "lost" (including skipped frames)
-  int skipped = 0;           // frames that could not be read
+  int lost = 0;              // status "lost" (including unreadable frames)
+  int unreadable = 0;        // frames that could not be read
+  int detections = 0;        // frames where the detector ran (first detection and re-detections)
   std::vector<std::pair<std::string, StageTiming>> timing;  // per stage, pipeline order
 };
 
-// Runs the pipeline on every frame of `dataset`, in frame order, writing one line per frame
-// to `writer` (a frame that cannot be read is written as lost with the reason, and the run
-// goes on); `on_frame(done, total)` reports progress. Throws InputError for options that
-// need what the dataset lacks (ground truth).
-SequenceSummary RunSequence(const SequenceOptions& options, const Dataset& dataset,
+// Runs the pipeline on every frame of `source`, writing one line per frame to `writer` (a
+// frame that cannot be read is written as lost with the reason, and the run goes on);
+// `on_frame(done, total)` reports progress (total -1 when unknown).
+SequenceSummary RunSequence(const SequenceOptions& options, FrameSource& source,
                             ResultsWriter& writer,
                             const std::function<void(int, int)>& on_frame = {});
 
