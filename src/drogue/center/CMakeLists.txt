@@ -6,6 +6,7 @@ drogue_add_module(center SRCS
   ellipse.cc
   baselines.cc
   paper_center.cc
+  stereo_model.cc
   methods.cc
   DEPS drogue_depth drogue_camera drogue_util ${OpenCV_LIBS} Ceres::ceres Eigen3::Eigen)
 
@@ -14,4 +15,5 @@ drogue_add_test(center ring_edges SRCS ring_edges_test.cc DEPS drogue_center)
 drogue_add_test(center paper_eq2 SRCS paper_eq2_test.cc DEPS drogue_center)
 drogue_add_test(center subpixel_edges SRCS subpixel_edges_test.cc DEPS drogue_center)
 drogue_add_test(center ellipse SRCS ellipse_test.cc DEPS drogue_center)
+drogue_add_test(center stereo_model SRCS stereo_model_test.cc DEPS drogue_center drogue_sim)
 drogue_add_test(center eq2_geometry SRCS eq2_geometry_test.cc DEPS drogue_center)

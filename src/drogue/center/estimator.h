@@ -11,6 +11,8 @@
 //   midlines with the densified midline points, then eq. 2 at full resolution.
 // - paper-mirrored, paper-midpoint: stage 3 with eq. 2's weighting mirrored, or none (the
 //   midpoint of the inner edges); see paper_center.h for why they exist.
+// - stereo-model: ours, beyond the paper: a 3D circle fitted in exact perspective to the
+//   coupling's dark hole in both rectified images; 3D center, axis, sigma (stereo_model.h).
 #pragma once
 
 #include <memory>

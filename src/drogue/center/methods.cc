@@ -6,13 +6,15 @@ namespace drogue {
 
 const std::vector<std::string>& CenterMethodNames() {
   static const std::vector<std::string> names = {"box",   "ellipse",        "paper-eq2",
-                                                 "paper", "paper-mirrored", "paper-midpoint"};
+                                                 "paper", "paper-mirrored", "paper-midpoint",
+                                                 "stereo-model"};
   return names;
 }
 
 void CenterOptions::Check() const {
   ellipse.Check();
   paper.Check();
+  stereo_model.Check();
 }
 
 std::unique_ptr<CenterEstimator> CreateCenterEstimator(const std::string& method,
@@ -31,6 +33,7 @@ std::unique_ptr<CenterEstimator> CreateCenterEstimator(const std::string& method
   if (method == "paper") return paper(Weighting::kPrinted, true);
   if (method == "paper-mirrored") return paper(Weighting::kMirrored, true);
   if (method == "paper-midpoint") return paper(Weighting::kMidpoint, true);
+  if (method == "stereo-model") return std::make_unique<StereoModelCenterEstimator>(options.stereo_model);
   std::string known;
   for (const std::string& name : CenterMethodNames()) known += (known.empty() ? "" : ", ") + name;
   throw InputError("unknown method '" + method + "' (known: " + known + ")");

@@ -7,6 +7,7 @@
 #include "drogue/center/baselines.h"
 #include "drogue/center/estimator.h"
 #include "drogue/center/paper_center.h"
+#include "drogue/center/stereo_model.h"
 
 namespace drogue {
 
@@ -15,6 +16,7 @@ namespace drogue {
 struct CenterOptions {
   EllipseCenterOptions ellipse;
   PaperCenterOptions paper;
+  StereoModelOptions stereo_model;
 
   void Check() const;
 };

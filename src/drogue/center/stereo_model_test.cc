@@ -1,0 +1,122 @@
+#include "drogue/center/stereo_model.h"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "drogue/center/methods.h"
+#include "drogue/sim/renderer.h"
+#include "drogue/sim/sensor.h"
+#include "drogue/util/error.h"
+
+namespace drogue {
+namespace {
+
+// Noise-free renders: edge positions are exact to the anti-aliasing of the 4x4 supersampling
+// and the bilinear rectification, well below these.
+constexpr double kNoiseFreeTolerancePx = 0.03;
+constexpr double kNoiseFreeTolerance3dMm = 0.3;
+constexpr double kAxisToleranceDeg = 1.0;
+// The `paper` scenario's sensor (blur 0.5 px, read noise 1.5, shot noise 0.04): ~0.05 px of
+// noise from ~150 edge points; the bound leaves 3 sigma.
+constexpr double kNoisyTolerancePx = 0.15;
+
+// A rendered frame, its ROI pair as the pipeline builds it, and the center input.
+struct Frame {
+  StereoRig rig = PaperRig();
+  Rectification rect = ComputeRectification(rig);
+  StereoFrame stereo;
+  cv::Mat left, right;
+  cv::Rect2d box_px;
+  RoiPair roi;
+  DepthMapResult depth;
+
+  CenterInput Input() const { return {rig, rect, left, right, box_px, roi, depth}; }
+};
+
+// Renders the drogue at `rim_center_in_left_mm` (nullopt: background only) and builds the
+// ROI pair of its box expanded by 10 px, the pipeline's compensation at this size; with the
+// `paper` sensor if `noisy`. `box_if_none` is the box for a frame without a drogue.
+Frame Render(const std::optional<DroguePose>& pose, bool noisy,
+             const cv::Rect2d& box_if_none = {800, 560, 340, 340}) {
+  Frame f;
+  BackgroundOptions background;
+  f.stereo = RenderStereo(RenderOptions{}, f.rig, DrogueModel{}, pose, MakeBackground(background));
+  if (noisy) {
+    f.left = ApplySensor(SensorOptions{}, f.stereo.left_radiance, Camera::kLeft, 7, 0);
+    f.right = ApplySensor(SensorOptions{}, f.stereo.right_radiance, Camera::kRight, 7, 0);
+  } else {
+    f.left = f.stereo.left;
+    f.right = f.stereo.right;
+  }
+  const cv::Rect2d box = pose ? f.stereo.box_left_px : box_if_none;
+  f.box_px = cv::Rect2d(box.x - 10, box.y - 10, box.width + 20, box.height + 20);
+  f.roi = MakeRoiPair(RoiPairOptions{}, f.rig, f.rect, f.left, f.right, f.box_px);
+  return f;
+}
+
+double AngleDeg(const cv::Vec3d& a, const cv::Vec3d& b) {
+  return std::acos(std::clamp(a.dot(b) / (cv::norm(a) * cv::norm(b)), -1.0, 1.0)) * 180 / CV_PI;
+}
+
+void ExpectNoiseFreeAnswer(const Frame& f) {
+  ASSERT_TRUE(f.roi.success) << f.roi.message;
+  const CenterResult r = StereoModelCenterEstimator(StereoModelOptions{}).Estimate(f.Input());
+  ASSERT_TRUE(r.success) << r.message;
+  const GroundTruthRow& truth = *f.stereo.ground_truth;
+  EXPECT_NEAR(r.center_px.x, truth.center_px.x, kNoiseFreeTolerancePx);
+  EXPECT_NEAR(r.center_px.y, truth.center_px.y, kNoiseFreeTolerancePx);
+  ASSERT_TRUE(r.center_in_left_mm && r.axis_in_left && r.sigma_px);
+  EXPECT_LT(cv::norm(*r.center_in_left_mm - truth.center_in_left_mm), kNoiseFreeTolerance3dMm);
+  EXPECT_LT(AngleDeg(*r.axis_in_left, truth.axis_in_left), kAxisToleranceDeg);
+  EXPECT_GT(r.confidence, 0.5);
+  EXPECT_GT(*r.sigma_px, 0);
+  EXPECT_LT(*r.sigma_px, kNoiseFreeTolerancePx);
+}
+
+TEST(StereoModelCenter, RecoversTheCouplingOfAFrontalNoiseFreeRender) {
+  ExpectNoiseFreeAnswer(Render(FacingPose({0, 0, 2000}), false));
+}
+
+TEST(StereoModelCenter, RecoversTheCouplingFarOffAxisDespiteTheParallaxToTheRim) {
+  ExpectNoiseFreeAnswer(Render(FacingPose({400, 0, 2000}), false));
+}
+
+TEST(StereoModelCenter, StaysWithinTheNoiseBoundOnANoisyTiltedRender) {
+  const Frame f = Render(FacingPose({-150, 250, 1900}, 8, -5, 20), true);
+  ASSERT_TRUE(f.roi.success) << f.roi.message;
+  const CenterResult r = StereoModelCenterEstimator(StereoModelOptions{}).Estimate(f.Input());
+  ASSERT_TRUE(r.success) << r.message;
+  EXPECT_NEAR(r.center_px.x, f.stereo.ground_truth->center_px.x, kNoisyTolerancePx);
+  EXPECT_NEAR(r.center_px.y, f.stereo.ground_truth->center_px.y, kNoisyTolerancePx);
+  EXPECT_LT(*r.sigma_px, kNoisyTolerancePx);
+}
+
+TEST(StereoModelCenter, ReportsLostWithoutADrogue) {
+  const Frame background = Render(std::nullopt, true);
+  ASSERT_TRUE(background.roi.success) << background.roi.message;
+  const CenterResult r = StereoModelCenterEstimator(StereoModelOptions{}).Estimate(background.Input());
+  EXPECT_FALSE(r.success);
+  EXPECT_FALSE(r.message.empty());
+
+  Frame blank = background;
+  blank.roi.left.setTo(128);
+  blank.roi.right.setTo(128);
+  const CenterResult b = StereoModelCenterEstimator(StereoModelOptions{}).Estimate(blank.Input());
+  EXPECT_FALSE(b.success);
+  EXPECT_FALSE(b.message.empty());
+}
+
+TEST(StereoModelCenter, IsRegisteredAsAMethodThatNeedsNoDepth) {
+  const auto estimator = CreateCenterEstimator("stereo-model", CenterOptions{});
+  EXPECT_FALSE(estimator->NeedsDepth());
+}
+
+TEST(StereoModelOptions, RejectsAnOutOfRangeField) {
+  StereoModelOptions options;
+  options.num_rays = 3;
+  EXPECT_THROW(options.Check(), InputError);
+}
+
+}  // namespace
+}  // namespace drogue
