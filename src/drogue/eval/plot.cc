@@ -68,7 +68,7 @@ bool PlotDepthMap(const std::string& dir, const DepthMapResult& depth) {
                     "set title 'Depth map of the ROI (cells of " +
                         std::to_string(depth.grid_factor) +
                         " px; blank: no point)'\nset xlabel 'column, cells'\n"
-                        "set ylabel 'row, cells'\nset yrange [*:*] reverse\nset size ratio -1\n"
+                        "set ylabel 'row, cells'\nset autoscale xfix\nset autoscale yfix\nset yrange [*:*] reverse\nset size ratio -1\n"
                         "set cblabel 'depth, mm'\nset palette rgb 33,13,10\n"
                         "plot 'depth_map.dat' using 1:2:3 with image notitle\n");
 }
