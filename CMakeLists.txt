@@ -13,7 +13,8 @@ option(DROGUE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitiz
 option(DROGUE_BUILD_TESTS "Build the unit and end-to-end tests" ON)
 option(DROGUE_BUILD_BENCH "Build the Google Benchmark programs" ON)
 
-find_package(OpenCV 4.6 REQUIRED COMPONENTS core imgproc imgcodecs videoio calib3d features2d tracking xobjdetect ximgproc ml)
+find_package(OpenCV 4.6 REQUIRED COMPONENTS core imgproc imgcodecs videoio video calib3d features2d tracking
+  xobjdetect ximgproc ml)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Ceres 2.1 REQUIRED)
 find_package(CLI11 REQUIRED)

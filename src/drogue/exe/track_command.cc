@@ -73,6 +73,14 @@ void AddTrackCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_flag("--box-from-groundtruth", args->sequence.box_from_groundtruth,
                 "Use a box around the ground-truth drogue instead of detection and tracking");
+  cmd->add_option_function<std::string>(
+      "--filter",
+      [args](const std::string& name) {
+        CheckInput(name == "kalman" || name == "none", "--filter '" + name + "': expected kalman or none");
+        args->sequence.filter = name == "kalman";
+      },
+      "Temporal filter of the 3D center and axis: none (default) or kalman (constant velocity, "
+      "outlier gating; methods that give 3D)");
   args->flags.Add(*cmd);
   cmd->callback([args] { RunTrack(*args); });
 }

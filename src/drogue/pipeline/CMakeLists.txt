@@ -1,3 +1,5 @@
 drogue_add_module(pipeline SRCS locator.cc debug_images.cc groundtruth_box.cc sequence.cc stage_one.cc
+  temporal_filter.cc
   DEPS drogue_center drogue_depth drogue_match drogue_detect drogue_track drogue_dataset drogue_camera
        drogue_util ${OpenCV_LIBS})
+drogue_add_test(pipeline temporal_filter SRCS temporal_filter_test.cc DEPS drogue_pipeline)

@@ -63,6 +63,7 @@ bool VideoPairSource::Next(Dataset::Frame& frame) {
 void SequenceOptions::Check() const {
   locate.Check();
   stage_one.Check();
+  filter_options.Check();
   CheckInput(groundtruth_outline_diameter_mm > 0,
              "sequence: groundtruth_outline_diameter_mm must be positive");
   CheckInput(groundtruth_depth_mm >= 0, "sequence: groundtruth_depth_mm must be non-negative");
@@ -87,6 +88,8 @@ SequenceSummary RunSequence(const SequenceOptions& options, FrameSource& source,
   std::unique_ptr<StageOne> stage_one;
   if (!options.box_from_groundtruth) stage_one = std::make_unique<StageOne>(options.stage_one);
   const cv::Rect2d image(0, 0, source.rig().image_size.width, source.rig().image_size.height);
+  std::optional<TemporalFilter> filter;
+  if (options.filter) filter.emplace(options.filter_options);
   SequenceSummary summary;
   std::vector<std::pair<std::string, std::vector<double>>> times;
   auto record = [&](const std::string& stage, double ms) {
@@ -130,6 +133,14 @@ SequenceSummary RunSequence(const SequenceOptions& options, FrameSource& source,
         result = locator.ToFrameResult(frame.id, located);
         if (!located.success && !stage_one_message.empty()) {
           result.message = stage_one_message + "; " + result.message;
+        }
+        if (filter && result.ok && result.center_in_left_mm && result.axis_in_left) {
+          const FilteredState state =
+              filter->Update(frame.id, *result.center_in_left_mm, *result.axis_in_left);
+          result.center_in_left_mm = state.center_in_left_mm;
+          result.axis_in_left = state.axis_in_left;
+          result.center_px = ProjectToLeft(source.rig(), {state.center_in_left_mm})[0];
+          if (!state.accepted) result.message = "filter: measurement outside the gate";
         }
       }
       // Per-stage times, stage 1 first; "total" covers them all (decode excluded).

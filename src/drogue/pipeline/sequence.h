@@ -14,6 +14,7 @@
 #include "drogue/dataset/results.h"
 #include "drogue/pipeline/locator.h"
 #include "drogue/pipeline/stage_one.h"
+#include "drogue/pipeline/temporal_filter.h"
 
 namespace drogue {
 
@@ -77,6 +78,9 @@ struct SequenceOptions {
   bool box_from_groundtruth = false;
   double groundtruth_outline_diameter_mm = 240;  // of that box's circle, mm
   double groundtruth_depth_mm = 120;             // rim plane to center, mm
+  // Constant-velocity Kalman filter on the 3D center and axis (methods that give 3D).
+  bool filter = false;
+  TemporalFilterOptions filter_options;
 
   void Check() const;
 };
