@@ -26,6 +26,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "drogue/center/estimator.h"
 #include "drogue/eval/metrics.h"
 
 namespace drogue {
@@ -37,7 +38,9 @@ inline constexpr double kPaperRmsHorizontalPx = 0.78;
 
 struct ExperimentOptions {
   std::string suite = "paper";  // a named scenario (sim/scenario.h): paper, hard, smoke, ...
-  std::vector<std::string> methods = {"box", "ellipse", "paper-eq2", "paper"};  // estimator.h
+  // Center methods (center/estimator.h), every one by default; the first is the reference
+  // of the improvement ratios.
+  std::vector<std::string> methods = CenterMethodNames();
   int frames_per_group = 10;    // frames sampled from each group, 1..kExperimentGroupSize
   std::uint64_t seed = 1;       // of the scenario (noise, random poses)
   std::string out_dir;          // OUT: data/, results.jsonl, experiment.json, plots
