@@ -39,8 +39,8 @@ struct DetectorOptions {
   int stride_px = 2;             // window step, pyramid-level px
   // Boosted score a window needs (0 = the boosting decision). Chosen for recall on 50
   // validation renders (seed 2000003, held-out backgrounds; not the evaluation seed) of the
-  // committed model: every drogue scored >= 31.2 there, and 2 of 22 false detections
-  // scored above 20 (the highest 26.6).
+  // committed model: every drogue scored >= 34.4 there, and 2 of 16 false detections
+  // scored above 20 (the highest 31.5).
   double score_threshold = 20;
   double nms_iou = 0.3;          // a box overlapping a better one above this IoU is dropped
   int max_detections = 10;       // detections returned at most, count

@@ -190,6 +190,8 @@ void DetectorTrainingOptions::Check() const {
   for (double scale : photo_scales) {
     CheckInput(scale > 0, "DetectorTrainingOptions.photo_scales must be > 0");
   }
+  CheckInput(std::isfinite(mining_threshold),
+             "DetectorTrainingOptions.mining_threshold must be finite");
   CheckInput(hard_negatives_per_round >= 1,
              "DetectorTrainingOptions.hard_negatives_per_round must be >= 1");
 }
@@ -264,13 +266,15 @@ BoostedModel TrainDetector(const DetectorTrainingOptions& options,
   }
   report->positives = positives.rows;
 
+  DetectorOptions mining_scan = options.scan;
+  mining_scan.score_threshold = options.mining_threshold;
   Progress progress("detector: training", options.bootstrap_rounds + 1);
   BoostedModel model = TrainBoostedModel(options.boost, positives, negatives);
   for (int round = 0; round < options.bootstrap_rounds; ++round) {
     progress.Update(round + 1);
     cv::Mat hard;
     for (size_t i = 0; i < images.size(); ++i) {
-      for (const Detection& d : ScanImage(model, options.scan, images[i])) {
+      for (const Detection& d : ScanImage(model, mining_scan, images[i])) {
         if (boxes[i] && IntersectionOverUnion(d.box_full_px, *boxes[i]) > kNegativeIou) continue;
         CropWindowFeatures(images[i], Center(d.box_full_px), d.box_full_px.width, false,
                            features.data());

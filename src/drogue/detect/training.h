@@ -78,7 +78,9 @@ struct DetectorTrainingOptions {
   int bootstrap_rounds = 2;           // hard-negative mining rounds, count
   int hard_negatives_per_round = 6000;   // most hard negatives added per round, count
   BoostTrainingOptions boost;
-  DetectorOptions scan;               // the scan of hard-negative mining
+  DetectorOptions scan;               // the scan of hard-negative mining (its model_path
+                                      // and score_threshold are not used)
+  double mining_threshold = 0;        // false detections scoring above are hard negatives
 
   void Check() const;
 };
