@@ -29,3 +29,10 @@ if(TARGET test_e2e_render_cli)
   add_dependencies(test_e2e_render_cli drogue)
   target_compile_definitions(test_e2e_render_cli PRIVATE DROGUE_EXE="$<TARGET_FILE:drogue>")
 endif()
+
+# drogue experiment: a one-frame smoke experiment (--json) and an unknown method (exit 2).
+drogue_add_test(e2e experiment_cli SRCS experiment_cli_test.cc DEPS nlohmann_json::nlohmann_json)
+if(TARGET test_e2e_experiment_cli)
+  add_dependencies(test_e2e_experiment_cli drogue)
+  target_compile_definitions(test_e2e_experiment_cli PRIVATE DROGUE_EXE="$<TARGET_FILE:drogue>")
+endif()
