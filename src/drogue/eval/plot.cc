@@ -117,7 +117,8 @@ void DrawCenterOverlay(const std::string& path, const cv::Mat& image, const cv::
     return cv::Point2d((p.x - crop.x + 0.5) * scale, (p.y - crop.y + 0.5) * scale);
   };
   const std::vector<cv::Scalar> colors = {{0, 0, 255},   {0, 200, 0},   {255, 0, 0},
-                                          {0, 200, 255}, {255, 0, 255}, {255, 255, 0}};
+                                          {0, 200, 255}, {255, 0, 255}, {255, 255, 0},
+                                          {0, 128, 255}, {128, 128, 255}};
   auto mark = [&](const cv::Point2d& p, const cv::Scalar& color, int line) {
     constexpr int kShift = 4;  // sub-pixel drawing: coordinates in 1/16 px
     const cv::Point c(cvRound(p.x * 16), cvRound(p.y * 16));
