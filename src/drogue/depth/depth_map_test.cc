@@ -78,6 +78,14 @@ TEST(Segmentation, BrightRingOnDarkBackgroundAndDarkCenterKeepsTheRing) {
   EXPECT_EQ(seg.mask.at<uchar>(2, 2), 0);      // the background corner
 }
 
+TEST(Segmentation, LeavesTheInputImageUntouched) {
+  cv::Mat roi(60, 60, CV_8UC1, cv::Scalar(30));
+  cv::circle(roi, {30, 30}, 25, cv::Scalar(200), cv::FILLED);
+  const cv::Mat before = roi.clone();
+  SegmentRingCone(SegmentationOptions{}, roi);
+  EXPECT_EQ(cv::norm(roi, before, cv::NORM_INF), 0);
+}
+
 TEST(Segmentation, DarkRingOnBrightBackgroundIsFoundToo) {
   cv::Mat roi(100, 100, CV_8UC1, cv::Scalar(220));
   cv::circle(roi, {50, 50}, 45, cv::Scalar(40), cv::FILLED);

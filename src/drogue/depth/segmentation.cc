@@ -27,9 +27,11 @@ SegmentationResult SegmentRingCone(const SegmentationOptions& options, const cv:
     result.success = true;
     return result;
   }
-  cv::Mat smooth = roi_gray;
+  cv::Mat smooth;  // a new buffer: the caller's ROI must stay as it is
   if (options.blur_sigma_px > 0) {
     cv::GaussianBlur(roi_gray, smooth, cv::Size(), options.blur_sigma_px);
+  } else {
+    smooth = roi_gray;
   }
   cv::Mat bright;
   if (options.threshold == SegmentationOptions::Threshold::kOtsu) {
