@@ -1,12 +1,12 @@
 #include "drogue/center/stereo_model.h"
 
+#include <ceres/ceres.h>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <optional>
-
-#include <ceres/ceres.h>
 #include <opencv2/imgproc.hpp>
+#include <optional>
 
 #include "drogue/util/error.h"
 
@@ -26,8 +26,7 @@ double EllipseDistancePx(const EllipseFitResult& e, cv::Point2d p) {
 }
 
 // The points the ellipse fit kept: those within its final outlier threshold.
-std::vector<cv::Point2d> EllipseInliers(const EllipseFitOptions& options,
-                                        const EllipseFitResult& e,
+std::vector<cv::Point2d> EllipseInliers(const EllipseFitOptions& options, const EllipseFitResult& e,
                                         const std::vector<cv::Point2d>& points) {
   std::vector<double> distances;
   for (const cv::Point2d& p : points) distances.push_back(EllipseDistancePx(e, p));
@@ -64,7 +63,8 @@ std::vector<DarkBlob> FindDarkBlobs(const StereoModelOptions& options, const cv:
   const cv::Mat contrast = surround - center;
   cv::Mat dilated;
   const int window = 2 * static_cast<int>(std::ceil(sigma)) + 1;
-  cv::dilate(contrast, dilated, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(window, window)));
+  cv::dilate(contrast, dilated,
+             cv::getStructuringElement(cv::MORPH_RECT, cv::Size(window, window)));
   const double margin = (1 - options.blob_search_fraction) / 2;
   std::vector<DarkBlob> blobs;
   for (int y = static_cast<int>(margin * contrast.rows); y < (1 - margin) * contrast.rows; ++y) {
@@ -77,7 +77,8 @@ std::vector<DarkBlob> FindDarkBlobs(const StereoModelOptions& options, const cv:
   }
   std::sort(blobs.begin(), blobs.end(),
             [](const DarkBlob& a, const DarkBlob& b) { return a.contrast > b.contrast; });
-  if (static_cast<int>(blobs.size()) > options.max_blob_candidates) blobs.resize(options.max_blob_candidates);
+  if (static_cast<int>(blobs.size()) > options.max_blob_candidates)
+    blobs.resize(options.max_blob_candidates);
   return blobs;
 }
 
@@ -94,9 +95,9 @@ std::vector<cv::Point2d> FirstDarkToBrightEdges(const StereoModelOptions& option
   for (int r = 0; r < options.num_rays; ++r) {
     const double angle = 2 * CV_PI * r / options.num_rays;
     const cv::Point2d direction(std::cos(angle), std::sin(angle));
-    const std::vector<SubpixelEdge> edges = FindSubpixelEdges(
-        edge, SampleLine(image, guess_px + options.hole_min_radius_px * direction,
-                         guess_px + max_radius_px * direction, 1.0));
+    const std::vector<SubpixelEdge> edges =
+        FindSubpixelEdges(edge, SampleLine(image, guess_px + options.hole_min_radius_px * direction,
+                                           guess_px + max_radius_px * direction, 1.0));
     double strongest = 0;
     for (const SubpixelEdge& e : edges) strongest = std::max(strongest, e.strength);
     for (const SubpixelEdge& e : edges) {
@@ -137,45 +138,69 @@ ImageEllipse FitHoleEllipse(const StereoModelOptions& options, const cv::Mat& im
   return out;
 }
 
-// On rays from `origin_px`, the strong edge nearest to the ellipse inscribed in the box
-// (`roi_size` scaled by outline_box_fraction) around it: the box encloses the drogue, and
-// background edges lie beyond the outline, band edges inside it. Rays end 3 px inside the
-// image, where the replicated border would make an edge of its own.
+// Distance from an ellipse's center to the ellipse along `direction` (unit), px.
+double EllipseRadiusPx(const EllipseFitResult& e, cv::Point2d direction) {
+  const double angle = e.angle_deg * CV_PI / 180;
+  const double x = std::cos(angle) * direction.x + std::sin(angle) * direction.y;
+  const double y = -std::sin(angle) * direction.x + std::cos(angle) * direction.y;
+  return 1 / std::hypot(x / e.semi_axis1_px, y / e.semi_axis2_px);
+}
+
+// The drogue's outline: on rays from `origin_px`, the strong edge nearest to an expected
+// ellipse, first the one inscribed in the box (`roi_size` scaled by outline_box_fraction)
+// around the origin (the box encloses the drogue; background edges lie beyond the outline,
+// band edges inside it), then, twice, the last fit, from its center. Rays end 3 px inside
+// the image, where the replicated border would make an edge of its own.
 ImageEllipse FitOutlineEllipse(const StereoModelOptions& options, const cv::Mat& image,
                                cv::Point2d origin_px, cv::Size roi_size) {
   ImageEllipse out;
-  const double min_radius_px = options.outline_min_radius_fraction * std::min(roi_size.width, roi_size.height) / 2;
-  const double max_radius_px = options.outline_max_radius_fraction * std::max(roi_size.width, roi_size.height) / 2;
+  const double min_radius_px =
+      options.outline_min_radius_fraction * std::min(roi_size.width, roi_size.height) / 2;
+  const double max_radius_px =
+      options.outline_max_radius_fraction * std::max(roi_size.width, roi_size.height) / 2;
   constexpr double kBorderPx = 3;
+  constexpr int kRounds = 3;
   SubpixelEdgeOptions edge;
   edge.min_strength = options.min_edge_strength;
   edge.smoothing_px = options.edge_smoothing_px;
-  std::vector<cv::Point2d> points;
-  for (int r = 0; r < options.num_rays; ++r) {
-    const double angle = 2 * CV_PI * r / options.num_rays;
-    const cv::Point2d direction(std::cos(angle), std::sin(angle));
-    double end_px = max_radius_px;
-    if (direction.x > 1e-9) end_px = std::min(end_px, (image.cols - 1 - kBorderPx - origin_px.x) / direction.x);
-    if (direction.x < -1e-9) end_px = std::min(end_px, (kBorderPx - origin_px.x) / direction.x);
-    if (direction.y > 1e-9) end_px = std::min(end_px, (image.rows - 1 - kBorderPx - origin_px.y) / direction.y);
-    if (direction.y < -1e-9) end_px = std::min(end_px, (kBorderPx - origin_px.y) / direction.y);
-    if (end_px < min_radius_px + 5) continue;
-    const std::vector<SubpixelEdge> edges = FindSubpixelEdges(
-        edge, SampleLine(image, origin_px + min_radius_px * direction, origin_px + end_px * direction, 1.0));
-    const double expected_px = options.outline_box_fraction /
-                               std::hypot(2 * direction.x / roi_size.width, 2 * direction.y / roi_size.height);
-    const auto nearest = std::min_element(edges.begin(), edges.end(), [&](const SubpixelEdge& a, const SubpixelEdge& b) {
-      return std::abs(a.position_px + min_radius_px - expected_px) < std::abs(b.position_px + min_radius_px - expected_px);
-    });
-    if (nearest != edges.end()) points.push_back(nearest->point_px);
+  EllipseFitResult expected;
+  expected.center_px = origin_px;
+  expected.semi_axis1_px = options.outline_box_fraction * roi_size.width / 2;
+  expected.semi_axis2_px = options.outline_box_fraction * roi_size.height / 2;
+  for (int round = 0; round < kRounds; ++round) {
+    const cv::Point2d origin = expected.center_px;
+    std::vector<cv::Point2d> points;
+    for (int r = 0; r < options.num_rays; ++r) {
+      const double angle = 2 * CV_PI * r / options.num_rays;
+      const cv::Point2d direction(std::cos(angle), std::sin(angle));
+      double end_px = max_radius_px;
+      if (direction.x > 1e-9)
+        end_px = std::min(end_px, (image.cols - 1 - kBorderPx - origin.x) / direction.x);
+      if (direction.x < -1e-9) end_px = std::min(end_px, (kBorderPx - origin.x) / direction.x);
+      if (direction.y > 1e-9)
+        end_px = std::min(end_px, (image.rows - 1 - kBorderPx - origin.y) / direction.y);
+      if (direction.y < -1e-9) end_px = std::min(end_px, (kBorderPx - origin.y) / direction.y);
+      if (end_px < min_radius_px + 5) continue;
+      const std::vector<SubpixelEdge> edges = FindSubpixelEdges(
+          edge,
+          SampleLine(image, origin + min_radius_px * direction, origin + end_px * direction, 1.0));
+      const double expected_px = EllipseRadiusPx(expected, direction) - min_radius_px;
+      const auto nearest = std::min_element(
+          edges.begin(), edges.end(), [&](const SubpixelEdge& a, const SubpixelEdge& b) {
+            return std::abs(a.position_px - expected_px) < std::abs(b.position_px - expected_px);
+          });
+      if (nearest != edges.end()) points.push_back(nearest->point_px);
+    }
+    out.ellipse = FitEllipseToPoints(options.ellipse, points);
+    if (!out.ellipse.success) {
+      out.message = "outline ellipse: " + out.ellipse.message;
+      return out;
+    }
+    out.inliers_px = EllipseInliers(options.ellipse, out.ellipse, points);
+    expected = out.ellipse;
   }
-  out.ellipse = FitEllipseToPoints(options.ellipse, points);
-  if (!out.ellipse.success) {
-    out.message = "outline ellipse: " + out.ellipse.message;
-    return out;
-  }
-  out.inliers_px = EllipseInliers(options.ellipse, out.ellipse, points);
-  out.success = static_cast<int>(out.inliers_px.size()) >= options.min_inlier_fraction * options.num_rays;
+  out.success =
+      static_cast<int>(out.inliers_px.size()) >= options.min_inlier_fraction * options.num_rays;
   if (!out.success) out.message = "outline: too few inlier edge points";
   return out;
 }
@@ -202,7 +227,8 @@ std::optional<RowMatch> MatchAlongRows(const cv::Mat& patch, const cv::Mat& sear
   cv::minMaxLoc(scores, nullptr, &best_score, nullptr, &best);
   double offset = 0;
   if (best.x > 0 && best.x + 1 < scores.cols) {
-    const double a = scores.at<float>(0, best.x - 1), b = best_score, c = scores.at<float>(0, best.x + 1);
+    const double a = scores.at<float>(0, best.x - 1), b = best_score,
+                 c = scores.at<float>(0, best.x + 1);
     const double curvature = a - 2 * b + c;
     if (curvature < 0) offset = 0.5 * (a - c) / curvature;
   }
@@ -250,13 +276,16 @@ cv::Point2d ProjectRectified(const Rectification& rect, const cv::Vec3d& origin_
 double CircleToEllipsePx(const Rectification& rect, const CircleFit3d& circle,
                          const cv::Vec3d& origin_rect_mm, const EllipseFitResult& ellipse_rect) {
   const cv::Vec3d n = circle.normal_rect;
-  const cv::Vec3d e1 = cv::normalize(n.cross(std::abs(n[0]) < 0.9 ? cv::Vec3d(1, 0, 0) : cv::Vec3d(0, 1, 0)));
+  const cv::Vec3d e1 =
+      cv::normalize(n.cross(std::abs(n[0]) < 0.9 ? cv::Vec3d(1, 0, 0) : cv::Vec3d(0, 1, 0)));
   const cv::Vec3d e2 = n.cross(e1);
   double worst = 0;
   for (int i = 0; i < 36; ++i) {
     const double a = 2 * CV_PI * i / 36;
-    const cv::Vec3d p = circle.center_rect_mm + circle.radius_mm * (std::cos(a) * e1 + std::sin(a) * e2);
-    worst = std::max(worst, EllipseDistancePx(ellipse_rect, ProjectRectified(rect, origin_rect_mm, p)));
+    const cv::Vec3d p =
+        circle.center_rect_mm + circle.radius_mm * (std::cos(a) * e1 + std::sin(a) * e2);
+    worst =
+        std::max(worst, EllipseDistancePx(ellipse_rect, ProjectRectified(rect, origin_rect_mm, p)));
   }
   return worst;
 }
@@ -280,7 +309,8 @@ std::vector<cv::Point2d> Shifted(const std::vector<cv::Point2d>& points, cv::Poi
 StereoCircle FitStereoCircle(const StereoModelOptions& options, const Rectification& rect,
                              const RoiPair& roi, ImageEllipse left, ImageEllipse right) {
   StereoCircle out;
-  const cv::Point2d left_offset = roi.left_roi_rect_px.tl(), right_offset = roi.right_roi_rect_px.tl();
+  const cv::Point2d left_offset = roi.left_roi_rect_px.tl(),
+                    right_offset = roi.right_roi_rect_px.tl();
   const cv::Point2d left_center = left.ellipse.center_px + left_offset;
   const cv::Point2d right_center = right.ellipse.center_px + right_offset;
   const double disparity_px = left_center.x - right_center.x;
@@ -309,15 +339,18 @@ StereoCircle FitStereoCircle(const StereoModelOptions& options, const Rectificat
 void StereoModelOptions::Check() const {
   auto fraction = [](double v) { return std::isfinite(v) && v > 0 && v <= 1; };
   CheckInput(fraction(blob_blur_fraction), "stereo-model: blob_blur_fraction must be in (0, 1]");
-  CheckInput(fraction(blob_search_fraction), "stereo-model: blob_search_fraction must be in (0, 1]");
+  CheckInput(fraction(blob_search_fraction),
+             "stereo-model: blob_search_fraction must be in (0, 1]");
   CheckInput(num_rays >= 8, "stereo-model: num_rays must be at least 8");
   CheckInput(std::isfinite(hole_min_radius_px) && hole_min_radius_px >= 0,
              "stereo-model: hole_min_radius_px must be >= 0");
-  CheckInput(fraction(hole_max_radius_fraction), "stereo-model: hole_max_radius_fraction must be in (0, 1]");
+  CheckInput(fraction(hole_max_radius_fraction),
+             "stereo-model: hole_max_radius_fraction must be in (0, 1]");
   CheckInput(hole_iterations >= 1, "stereo-model: hole_iterations must be at least 1");
   CheckInput(std::isfinite(min_edge_strength) && min_edge_strength > 0,
              "stereo-model: min_edge_strength must be positive");
-  CheckInput(std::isfinite(min_relative_strength) && min_relative_strength >= 0 && min_relative_strength <= 1,
+  CheckInput(std::isfinite(min_relative_strength) && min_relative_strength >= 0 &&
+                 min_relative_strength <= 1,
              "stereo-model: min_relative_strength must be in [0, 1]");
   CheckInput(std::isfinite(edge_smoothing_px) && edge_smoothing_px >= 0,
              "stereo-model: edge_smoothing_px must be >= 0");
@@ -331,14 +364,18 @@ void StereoModelOptions::Check() const {
   CheckInput(std::isfinite(min_zncc) && min_zncc > -1 && min_zncc < 1,
              "stereo-model: min_zncc must be in (-1, 1)");
   CheckInput(std::isfinite(huber_px) && huber_px > 0, "stereo-model: huber_px must be positive");
-  CheckInput(std::isfinite(max_rms_px) && max_rms_px > 0, "stereo-model: max_rms_px must be positive");
+  CheckInput(std::isfinite(max_rms_px) && max_rms_px > 0,
+             "stereo-model: max_rms_px must be positive");
   CheckInput(std::isfinite(max_reprojection_px) && max_reprojection_px > 0,
              "stereo-model: max_reprojection_px must be positive");
   CheckInput(std::isfinite(min_hole_radius_mm) && min_hole_radius_mm > 0 &&
                  std::isfinite(max_hole_radius_mm) && max_hole_radius_mm > min_hole_radius_mm,
              "stereo-model: need 0 < min_hole_radius_mm < max_hole_radius_mm");
-  CheckInput(outline_min_radius_fraction > 0 && outline_max_radius_fraction > outline_min_radius_fraction,
-             "stereo-model: need 0 < outline_min_radius_fraction < outline_max_radius_fraction");
+  CheckInput(std::isfinite(max_outline_rms_px) && max_outline_rms_px > 0,
+             "stereo-model: max_outline_rms_px must be positive");
+  CheckInput(
+      outline_min_radius_fraction > 0 && outline_max_radius_fraction > outline_min_radius_fraction,
+      "stereo-model: need 0 < outline_min_radius_fraction < outline_max_radius_fraction");
 }
 
 CircleFit3d FitCircle3d(const Rectification& rect, const std::vector<cv::Point2d>& left_px,
@@ -352,19 +389,20 @@ CircleFit3d FitCircle3d(const Rectification& rect, const std::vector<cv::Point2d
   double radius = initial_radius_mm;
   ceres::Problem problem;
   std::vector<CircleEdgeResidual> residuals;
-  for (const auto& [points, origin] :
-       {std::pair(&left_px, cv::Vec3d(0, 0, 0)), std::pair(&right_px, cv::Vec3d(rect.baseline_mm, 0, 0))}) {
+  std::vector<ceres::ResidualBlockId> blocks;
+  for (const auto& [points, origin] : {std::pair(&left_px, cv::Vec3d(0, 0, 0)),
+                                       std::pair(&right_px, cv::Vec3d(rect.baseline_mm, 0, 0))}) {
     for (const cv::Point2d& p : *points) {
-      const cv::Vec3d ray((p.x - rect.cx_px) / rect.focal_px, (p.y - rect.cy_px) / rect.focal_px, 1);
+      const cv::Vec3d ray((p.x - rect.cx_px) / rect.focal_px, (p.y - rect.cy_px) / rect.focal_px,
+                          1);
       residuals.emplace_back(origin, ray, rect.focal_px);
-      problem.AddResidualBlock(
+      blocks.push_back(problem.AddResidualBlock(
           new ceres::AutoDiffCostFunction<CircleEdgeResidual, 1, 3, 2, 1>(
               new CircleEdgeResidual(origin, ray, rect.focal_px)),
-          new ceres::HuberLoss(huber_px), center.data(), tilt.data(), &radius);
+          new ceres::HuberLoss(huber_px), center.data(), tilt.data(), &radius));
     }
   }
-  const int num_points = static_cast<int>(residuals.size());
-  if (num_points < 12) {
+  if (residuals.size() < 12) {
     out.message = "too few edge points for a 3D circle";
     return out;
   }
@@ -372,18 +410,52 @@ CircleFit3d FitCircle3d(const Rectification& rect, const std::vector<cv::Point2d
   solver_options.linear_solver_type = ceres::DENSE_QR;
   solver_options.max_num_iterations = 100;
   solver_options.logging_type = ceres::SILENT;
-  ceres::Solver::Summary summary;
-  ceres::Solve(solver_options, &problem, &summary);
-  if (summary.termination_type != ceres::CONVERGENCE) {
-    out.message = "3D circle fit did not converge";
+  // Points the Huber loss only down-weights would still pull the circle: after a fit, those
+  // beyond max(2 Huber scales, 4.5 median residuals) leave the problem, and it is solved again.
+  constexpr int kOutlierRounds = 2;
+  std::vector<bool> inlier(residuals.size(), true);
+  double sum_squares = 0;
+  int num_points = 0;
+  for (int round = 0;; ++round) {
+    ceres::Solver::Summary summary;
+    ceres::Solve(solver_options, &problem, &summary);
+    if (summary.termination_type != ceres::CONVERGENCE) {
+      out.message = "3D circle fit did not converge";
+      return out;
+    }
+    std::vector<double> abs_residuals;
+    for (size_t i = 0; i < residuals.size(); ++i) {
+      double value = 0;
+      residuals[i](center.data(), tilt.data(), &radius, &value);
+      abs_residuals.push_back(std::abs(value));
+    }
+    std::vector<double> sorted;
+    for (size_t i = 0; i < residuals.size(); ++i) {
+      if (inlier[i]) sorted.push_back(abs_residuals[i]);
+    }
+    std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+    const double max_residual = std::max(2 * huber_px, 4.5 * sorted[sorted.size() / 2]);
+    bool changed = false;
+    sum_squares = 0;
+    num_points = 0;
+    for (size_t i = 0; i < residuals.size(); ++i) {
+      if (inlier[i] && (abs_residuals[i] > max_residual) && round < kOutlierRounds) {
+        problem.RemoveResidualBlock(blocks[i]);
+        inlier[i] = false;
+        changed = true;
+      }
+      if (inlier[i]) {
+        sum_squares += abs_residuals[i] * abs_residuals[i];
+        ++num_points;
+      }
+    }
+    if (!changed || num_points < 12) break;
+  }
+  if (num_points < 12) {
+    out.message = "too few inlier edge points for a 3D circle";
     return out;
   }
-  double sum_squares = 0;
-  for (const CircleEdgeResidual& r : residuals) {
-    double value = 0;
-    r(center.data(), tilt.data(), &radius, &value);
-    sum_squares += value * value;
-  }
+  out.num_inliers = num_points;
   out.rms_px = std::sqrt(sum_squares / num_points);
   out.center_rect_mm = {center[0], center[1], center[2]};
   out.normal_rect = cv::normalize(cv::Vec3d(tilt[0], tilt[1], 1));
@@ -396,9 +468,10 @@ CircleFit3d FitCircle3d(const Rectification& rect, const std::vector<cv::Point2d
   covariance_options.algorithm_type = ceres::DENSE_SVD;
   covariance_options.null_space_rank = -1;
   ceres::Covariance covariance(covariance_options);
-  const std::vector<std::pair<const double*, const double*>> blocks = {{center.data(), center.data()}};
+  const std::vector<std::pair<const double*, const double*>> center_block = {
+      {center.data(), center.data()}};
   double c[9];
-  if (!covariance.Compute(blocks, &problem) ||
+  if (!covariance.Compute(center_block, &problem) ||
       !covariance.GetCovarianceBlock(center.data(), center.data(), c)) {
     out.message = "3D circle fit has no covariance";
     return out;
@@ -424,7 +497,8 @@ CenterResult StereoModelCenterEstimator::Estimate(const CenterInput& input) cons
   const RoiPair& roi = input.roi;
   const Rectification& rect = input.rect;
   if (!roi.success) return lost("roi: " + roi.message);
-  const cv::Point2d left_offset = roi.left_roi_rect_px.tl(), right_offset = roi.right_roi_rect_px.tl();
+  const cv::Point2d left_offset = roi.left_roi_rect_px.tl(),
+                    right_offset = roi.right_roi_rect_px.tl();
   const cv::Vec3d left_origin(0, 0, 0), right_origin(rect.baseline_mm, 0, 0);
 
   // The hole in the left ROI.
@@ -432,23 +506,38 @@ CenterResult StereoModelCenterEstimator::Estimate(const CenterInput& input) cons
   if (blobs.empty()) return lost("no dark blob near the ROI center");
   const double hole_max_radius_px =
       options_.hole_max_radius_fraction * std::min(roi.left.cols, roi.left.rows) / 2;
-  const int min_inliers = static_cast<int>(std::ceil(options_.min_inlier_fraction * options_.num_rays));
-  // The candidate whose edges an ellipse explains best.
+  const int min_inliers =
+      static_cast<int>(std::ceil(options_.min_inlier_fraction * options_.num_rays));
+  // The candidate whose edges an ellipse explains best after one round (in contrast order,
+  // stopping at one that explains 90% of the rays), then its remaining rounds.
+  StereoModelOptions one_round = options_;
+  one_round.hole_iterations = 1;
   ImageEllipse left;
   for (const DarkBlob& blob : blobs) {
-    ImageEllipse candidate = FitHoleEllipse(options_, roi.left, blob.center_px, hole_max_radius_px);
-    if (candidate.success && candidate.inliers_px.size() > left.inliers_px.size()) left = std::move(candidate);
+    ImageEllipse candidate =
+        FitHoleEllipse(one_round, roi.left, blob.center_px, hole_max_radius_px);
+    if (candidate.success && candidate.inliers_px.size() > left.inliers_px.size())
+      left = std::move(candidate);
+    if (left.inliers_px.size() >= 0.9 * options_.num_rays) break;
+  }
+  if (left.success && options_.hole_iterations > 1) {
+    StereoModelOptions remaining = options_;
+    remaining.hole_iterations = options_.hole_iterations - 1;
+    left = FitHoleEllipse(remaining, roi.left, left.ellipse.center_px, hole_max_radius_px);
   }
   if (!left.success) return lost("left hole: no ellipse");
-  if (static_cast<int>(left.inliers_px.size()) < min_inliers) return lost("left hole: too few inlier edge points");
+  if (static_cast<int>(left.inliers_px.size()) < min_inliers)
+    return lost("left hole: too few inlier edge points");
 
   // The hole in the right ROI: ZNCC of a patch around the left hole along its rows.
   const cv::Point2d left_hole = left.ellipse.center_px;
-  const int half = std::max(3, static_cast<int>(std::lround(
-                                   options_.patch_half_size_factor *
-                                   std::max(left.ellipse.semi_axis1_px, left.ellipse.semi_axis2_px))));
-  const cv::Point patch_center(static_cast<int>(std::lround(left_hole.x)), static_cast<int>(std::lround(left_hole.y)));
-  const cv::Rect patch_rect(patch_center.x - half, patch_center.y - half, 2 * half + 1, 2 * half + 1);
+  const int half = std::max(3, static_cast<int>(std::lround(options_.patch_half_size_factor *
+                                                            std::max(left.ellipse.semi_axis1_px,
+                                                                     left.ellipse.semi_axis2_px))));
+  const cv::Point patch_center(static_cast<int>(std::lround(left_hole.x)),
+                               static_cast<int>(std::lround(left_hole.y)));
+  const cv::Rect patch_rect(patch_center.x - half, patch_center.y - half, 2 * half + 1,
+                            2 * half + 1);
   if ((patch_rect & cv::Rect(0, 0, roi.left.cols, roi.left.rows)) != patch_rect ||
       patch_rect.br().y > roi.right.rows) {
     return lost("the hole is too close to the ROI's border");
@@ -464,25 +553,31 @@ CenterResult StereoModelCenterEstimator::Estimate(const CenterInput& input) cons
   const cv::Point2d right_guess(match->column_px + (left_hole.x - patch_center.x), left_hole.y);
   ImageEllipse right = FitHoleEllipse(options_, roi.right, right_guess, hole_max_radius_px);
   if (!right.success) return lost("right " + right.message);
-  if (static_cast<int>(right.inliers_px.size()) < min_inliers) return lost("right hole: too few inlier edge points");
+  if (static_cast<int>(right.inliers_px.size()) < min_inliers)
+    return lost("right hole: too few inlier edge points");
 
   // The hole's 3D circle, and whether it explains both images.
   const EllipseFitResult left_ellipse = left.ellipse, right_ellipse = right.ellipse;
-  const double inlier_share = static_cast<double>(std::min(left.inliers_px.size(), right.inliers_px.size())) /
-                              options_.num_rays;
+  const double inlier_share =
+      static_cast<double>(std::min(left.inliers_px.size(), right.inliers_px.size())) /
+      options_.num_rays;
   const std::vector<cv::Point2d> left_points_px = Shifted(left.inliers_px, left_offset);
   const StereoCircle hole = FitStereoCircle(options_, rect, roi, std::move(left), std::move(right));
   if (!hole.success) return lost("hole: " + hole.message);
   const CircleFit3d& circle = hole.circle;
-  if (circle.rms_px > options_.max_rms_px) return lost("hole: residual RMS too large");
-  if (circle.radius_mm < options_.min_hole_radius_mm || circle.radius_mm > options_.max_hole_radius_mm) {
+  if (circle.rms_px > options_.max_rms_px)
+    return lost("hole: residual RMS " + std::to_string(circle.rms_px) + " px too large");
+  if (circle.radius_mm < options_.min_hole_radius_mm ||
+      circle.radius_mm > options_.max_hole_radius_mm) {
     return lost("hole: implausible radius");
   }
   EllipseFitResult left_rect_ellipse = left_ellipse, right_rect_ellipse = right_ellipse;
   left_rect_ellipse.center_px += left_offset;
   right_rect_ellipse.center_px += right_offset;
-  if (CircleToEllipsePx(rect, circle, left_origin, left_rect_ellipse) > options_.max_reprojection_px ||
-      CircleToEllipsePx(rect, circle, right_origin, right_rect_ellipse) > options_.max_reprojection_px) {
+  if (CircleToEllipsePx(rect, circle, left_origin, left_rect_ellipse) >
+          options_.max_reprojection_px ||
+      CircleToEllipsePx(rect, circle, right_origin, right_rect_ellipse) >
+          options_.max_reprojection_px) {
     return lost("hole: left and right images disagree");
   }
 
@@ -511,9 +606,10 @@ CenterResult StereoModelCenterEstimator::Estimate(const CenterInput& input) cons
   // start at the left ROI center shifted by the ROI pair's best whole-ROI disparity.
   cv::Vec3d axis_rect = circle.normal_rect;
   const cv::Point2d left_roi_center((roi.left.cols - 1) / 2.0, (roi.left.rows - 1) / 2.0);
-  ImageEllipse left_outline = FitOutlineEllipse(options_, roi.left, left_roi_center, roi.left.size());
+  ImageEllipse left_outline =
+      FitOutlineEllipse(options_, roi.left, left_roi_center, roi.left.size());
   if (left_outline.success) {
-    constexpr int kReduction = 4;
+    constexpr int kReduction = 8;
     cv::Mat left_small, right_small;
     cv::resize(roi.left, left_small, roi.left.size() / kReduction, 0, 0, cv::INTER_AREA);
     cv::resize(roi.right, right_small, cv::Size(roi.right.cols / kReduction, left_small.rows), 0, 0,
@@ -522,8 +618,10 @@ CenterResult StereoModelCenterEstimator::Estimate(const CenterInput& input) cons
     const int template_center = left_small.cols / 2;
     const std::optional<RowMatch> outline_match = MatchAlongRows(
         left_small, right_small,
-        static_cast<int>(std::floor(template_center + (shift_px - roi.max_disparity_px) / kReduction)),
-        static_cast<int>(std::ceil(template_center + (shift_px - roi.min_disparity_px) / kReduction)));
+        static_cast<int>(
+            std::floor(template_center + (shift_px - roi.max_disparity_px) / kReduction)),
+        static_cast<int>(
+            std::ceil(template_center + (shift_px - roi.min_disparity_px) / kReduction)));
     if (outline_match) {
       const double right_center_x =
           left_roi_center.x + (outline_match->column_px - template_center) * kReduction;
@@ -532,7 +630,8 @@ CenterResult StereoModelCenterEstimator::Estimate(const CenterInput& input) cons
       if (right_outline.success) {
         const StereoCircle outline =
             FitStereoCircle(options_, rect, roi, std::move(left_outline), std::move(right_outline));
-        if (outline.success) axis_rect = cv::normalize(circle.center_rect_mm - outline.circle.center_rect_mm);
+        if (outline.success && outline.circle.rms_px <= options_.max_outline_rms_px)
+          axis_rect = cv::normalize(circle.center_rect_mm - outline.circle.center_rect_mm);
       }
     }
   }
@@ -540,7 +639,8 @@ CenterResult StereoModelCenterEstimator::Estimate(const CenterInput& input) cons
   result.axis_in_left = left_from_rect * axis_rect;
 
   result.edge_points_px = RectifiedToRaw(input.rig, rect, Camera::kLeft, left_points_px);
-  result.confidence = std::clamp(inlier_share * (1 - circle.rms_px / options_.max_rms_px), 0.0, 1.0);
+  result.confidence =
+      std::clamp(inlier_share * (1 - circle.rms_px / options_.max_rms_px), 0.0, 1.0);
   result.success = true;
   result.message = "ok";
   return result;

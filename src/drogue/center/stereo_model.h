@@ -7,9 +7,9 @@
 // receptacle); no dimension or albedo of a particular drogue. Per frame, in the rectified
 // ROI pair (depth/roi_pair.h):
 // 1. the dark blobs near the left ROI's center (center-surround contrast at a scale of ~1/40
-//    of the ROI) are the first guesses; rays from the guess, on each the first dark-to-bright sub-pixel edge
-//    (subpixel_edges.h), an ellipse with outlier rejection (ellipse.h), its center as the
-//    next guess, a few times; the blob with the most ellipse inliers is the hole;
+//    of the ROI) are the first guesses; rays from the guess, on each the first dark-to-bright
+//    sub-pixel edge (subpixel_edges.h), an ellipse with outlier rejection (ellipse.h), its center
+//    as the next guess, a few times; the blob with the most ellipse inliers is the hole;
 // 2. the same in the right ROI, starting from the left center shifted by the disparity of a
 //    ZNCC match of a patch around the left hole along its rows;
 // 3. a circle in 3D (center C, unit normal n, radius r; rectified left frame, mm) fitted to
@@ -34,7 +34,7 @@ struct StereoModelOptions {
   // levels.
   double min_blob_contrast = 15;
   // The strongest this many blobs are tried; the one an ellipse fits best is the hole, count.
-  int max_blob_candidates = 3;
+  int max_blob_candidates = 8;
   // Sigma of the Gaussian blur that finds the dark blob, fraction of the ROI's smaller side.
   double blob_blur_fraction = 1.0 / 40;
   // The blob is searched in this central part of the left ROI, fraction of each side.
@@ -71,6 +71,8 @@ struct StereoModelOptions {
   // Plausible hole radius, mm.
   double min_hole_radius_mm = 2;
   double max_hole_radius_mm = 150;
+  // The outline's 3D circle gives the axis only if its RMS residual is at most this, px.
+  double max_outline_rms_px = 2.0;
   // The outline is searched near the ellipse inscribed in the ROI scaled by this (the box
   // around the drogue plus the pipeline's compensation margin), ratio ...
   double outline_box_fraction = 0.92;
@@ -87,16 +89,18 @@ struct CircleFit3d {
   bool success = false;
   std::string message;
   cv::Vec3d center_rect_mm;
-  cv::Vec3d normal_rect;            // unit, pointing away from the cameras (n_z > 0)
+  cv::Vec3d normal_rect;  // unit, pointing away from the cameras (n_z > 0)
   double radius_mm = 0;
-  double rms_px = 0;                // of the unrobustified residuals, px
+  int num_inliers = 0;  // edge points kept (both images), count
+  double rms_px = 0;    // of the inliers' unrobustified residuals, px
   cv::Matx33d center_covariance_mm2 = cv::Matx33d::zeros();  // scaled by the residual variance
 };
 
 // Fits the circle of the header's step 3 to `left_px` and `right_px` (rectified pixels of
 // each camera; the right camera center is at (+baseline_mm, 0, 0) of the rectified left
 // frame), starting from `initial_center_rect_mm`, normal (0, 0, 1) and `initial_radius_mm`.
-// Fails when Ceres does not converge or the result is not finite.
+// Points far from the fit are dropped and the fit repeated (twice at most). Fails when
+// Ceres does not converge or the result is not finite.
 CircleFit3d FitCircle3d(const Rectification& rect, const std::vector<cv::Point2d>& left_px,
                         const std::vector<cv::Point2d>& right_px,
                         const cv::Vec3d& initial_center_rect_mm, double initial_radius_mm,
