@@ -53,8 +53,8 @@ void AddExperimentCommand(CLI::App& app) {
       "experiment",
       "Reproduces the paper's accuracy evaluation (section 3.3, Table 1) on the simulator. "
       "Renders the suite's scenario once into OUT/data (a dataset directory), runs every "
-      "method on those very frames (stage 1 replaced by the ground-truth box unless "
-      "--detect-track), writes all "
+      "method on those very frames through the full pipeline (detection and tracking "
+      "included; --box-from-groundtruth gives stages 2-3 the ground-truth box), writes all "
       "results to OUT/results.jsonl and measures them against the ground truth. Prints the "
       "Table 1 figures per method (RMS of the vertical (v) and horizontal (u) pixel error, "
       "lost frames) beside the paper's published 0.47 / 0.78 px, and the radial RMS error "
@@ -84,9 +84,9 @@ void AddExperimentCommand(CLI::App& app) {
       ->capture_default_str();
   sub->add_option("--seed", args->options.seed, "Seed of the scenario's noise and random poses")
       ->capture_default_str();
-  sub->add_flag("--detect-track", [args](int) { args->options.box_from_groundtruth = false; },
-                "Run stage 1 (detection and KCF tracking) instead of giving stages 2-3 the "
-                "ground-truth box");
+  sub->add_flag("--box-from-groundtruth", args->options.box_from_groundtruth,
+                "Give stages 2-3 a box around the ground-truth drogue instead of running stage 1 "
+                "(detection and KCF tracking)");
   sub->add_flag("--no-plots", [args](int) { args->options.plots = false; },
                 "Write no PNG figures");
   sub->add_flag("--json", args->json, "Print experiment.json on stdout instead of the tables");
