@@ -10,7 +10,7 @@ constexpr int kState = 12, kMeasure = 6;
 }  // namespace
 
 void TemporalFilterOptions::Check() const {
-  CheckInput(measurement_sigma_mm > 0 && acceleration_sigma_mm > 0 &&
+  CheckInput(measurement_sigma_mm > 0 && acceleration_sigma_mm > 0 && initial_velocity_sigma_mm > 0 &&
                  axis_measurement_sigma > 0 && axis_acceleration_sigma > 0,
              "filter: the sigmas must be positive");
   CheckInput(gate_sigma > 0, "filter: gate_sigma must be positive");
@@ -41,11 +41,11 @@ void TemporalFilter::Restart(const cv::Point3d& center, const cv::Vec3d& axis) {
     kalman_.statePost.at<double>(i) = values[i];
     kalman_.statePost.at<double>(6 + i) = values[3 + i];
   }
-  // Known position, unknown velocity (a few times the acceleration noise).
+  // Known position, unknown velocity.
   kalman_.errorCovPost = cv::Mat::zeros(kState, kState, CV_64F);
   for (int i = 0; i < 3; ++i) {
     kalman_.errorCovPost.at<double>(i, i) = std::pow(options_.measurement_sigma_mm, 2);
-    kalman_.errorCovPost.at<double>(3 + i, 3 + i) = std::pow(10 * options_.acceleration_sigma_mm, 2);
+    kalman_.errorCovPost.at<double>(3 + i, 3 + i) = std::pow(options_.initial_velocity_sigma_mm, 2);
     kalman_.errorCovPost.at<double>(6 + i, 6 + i) = std::pow(options_.axis_measurement_sigma, 2);
     kalman_.errorCovPost.at<double>(9 + i, 9 + i) = std::pow(10 * options_.axis_acceleration_sigma, 2);
   }

@@ -18,8 +18,9 @@
 namespace drogue {
 
 struct TemporalFilterOptions {
-  double measurement_sigma_mm = 0.5;   // 1-sigma noise of a measured center, mm
-  double acceleration_sigma_mm = 0.2;  // 1-sigma velocity change per frame, mm/frame
+  double measurement_sigma_mm = 0.3;   // 1-sigma noise of a measured center, mm
+  double acceleration_sigma_mm = 3.0;  // 1-sigma velocity change per frame, mm/frame
+  double initial_velocity_sigma_mm = 100;  // 1-sigma of the unknown velocity at a start, mm/frame
   double axis_measurement_sigma = 0.01;   // of a measured axis component, unitless
   double axis_acceleration_sigma = 0.002; // per frame, unitless
   double gate_sigma = 4.0;             // Mahalanobis gate of the center innovation

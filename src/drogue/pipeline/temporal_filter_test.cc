@@ -7,10 +7,14 @@
 namespace drogue {
 namespace {
 
-// A drogue moving at constant velocity, measured with 0.5 mm noise: the filtered track's
-// error is clearly below the measurement noise once the velocity is learnt.
+// A drogue moving at constant velocity, measured with 0.5 mm noise, and a filter told so
+// (acceleration noise 0.2 mm/frame^2): the filtered track's error is clearly below the
+// measurement noise once the velocity is learnt.
 TEST(TemporalFilter, ReducesTheNoiseOfAConstantVelocityTrack) {
-  TemporalFilter filter(TemporalFilterOptions{});
+  TemporalFilterOptions options;
+  options.measurement_sigma_mm = 0.5;
+  options.acceleration_sigma_mm = 0.2;
+  TemporalFilter filter(options);
   std::mt19937 rng(3);
   std::normal_distribution<double> noise(0, 0.5);
   double raw2 = 0, filtered2 = 0;
@@ -28,7 +32,7 @@ TEST(TemporalFilter, ReducesTheNoiseOfAConstantVelocityTrack) {
   }
   const double raw_rms = std::sqrt(raw2 / count), filtered_rms = std::sqrt(filtered2 / count);
   EXPECT_NEAR(raw_rms, 0.5 * std::sqrt(3.0), 0.15);
-  EXPECT_LT(filtered_rms, 0.75 * raw_rms);  // at least 25% less noise at the default tuning
+  EXPECT_LT(filtered_rms, 0.75 * raw_rms);  // at least 25% less noise
 }
 
 TEST(TemporalFilter, GatesAnOutlierAndKeepsTheTrack) {
