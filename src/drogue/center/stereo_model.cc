@@ -364,6 +364,8 @@ void StereoModelOptions::Check() const {
   CheckInput(std::isfinite(min_zncc) && min_zncc > -1 && min_zncc < 1,
              "stereo-model: min_zncc must be in (-1, 1)");
   CheckInput(std::isfinite(huber_px) && huber_px > 0, "stereo-model: huber_px must be positive");
+  CheckInput(std::isfinite(edge_correlation_px) && edge_correlation_px > 0,
+             "stereo-model: edge_correlation_px must be positive");
   CheckInput(std::isfinite(max_rms_px) && max_rms_px > 0,
              "stereo-model: max_rms_px must be positive");
   CheckInput(std::isfinite(max_reprojection_px) && max_reprojection_px > 0,
@@ -600,7 +602,13 @@ CenterResult StereoModelCenterEstimator::Estimate(const CenterInput& input) cons
   const cv::Matx22d covariance_px = jacobian * circle.center_covariance_mm2 * jacobian.t();
   result.center_px = projected[0];
   result.center_in_left_mm = cv::Point3d(center_in_left);
-  result.sigma_px = std::sqrt(0.5 * (covariance_px(0, 0) + covariance_px(1, 1)));
+  // Neighbouring edge points share blur and smoothing: rays closer than the correlation
+  // length are not independent measurements (see StereoModelOptions::edge_correlation_px).
+  const double hole_radius_px =
+      rect.focal_px * circle.radius_mm / std::max(circle.center_rect_mm[2], 1.0);
+  const double ray_spacing_px = 2 * CV_PI * hole_radius_px / options_.num_rays;
+  const double correlation = std::max(1.0, options_.edge_correlation_px / ray_spacing_px);
+  result.sigma_px = std::sqrt(0.5 * correlation * (covariance_px(0, 0) + covariance_px(1, 1)));
 
   // The axis: from the outline's 3D center to the hole's; the outline's right-image rays
   // start at the left ROI center shifted by the ROI pair's best whole-ROI disparity.

@@ -63,6 +63,10 @@ struct StereoModelOptions {
   double min_zncc = 0.5;
   // Huber scale of the 3D circle fits, px.
   double huber_px = 0.5;
+  // Length along an edge over which the edge points' errors are correlated (the image blur
+  // and the profile smoothing), px. The covariance treats residuals as independent; with
+  // rays closer than this it is scaled by length / spacing, so sigma_px is not optimistic.
+  double edge_correlation_px = 3.0;
   // Lost when the RMS residual of the hole fit's inliers exceeds this, px.
   double max_rms_px = 0.5;
   // Lost when the fitted hole circle, projected into either image, lies farther than this

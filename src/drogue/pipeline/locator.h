@@ -29,7 +29,7 @@
 namespace drogue {
 
 struct LocateOptions {
-  std::string method = "paper";     // a name of CenterMethodNames()
+  std::string method = "stereo-model";  // a name of CenterMethodNames()
   bool compensate = true;           // expand the box by resize_scale x grid (section 3.2)
   CompensationOptions compensation;
   RoiPairOptions roi;
