@@ -13,6 +13,8 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "run_drogue.h"
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -21,12 +23,6 @@ const std::string kFixture = DROGUE_CAMERA_TESTDATA_DIR "/paper_Calib_Results_st
 // |T| of the paper's T = [-234.21569 0.56396 2.83945] mm.
 constexpr double kPaperBaselineMm = 234.23358;
 constexpr double kBaselineToleranceMm = 1e-4;
-
-struct CommandRun {
-  int exit_code = -1;
-  std::string out;
-  std::string err;
-};
 
 class CalibCli : public ::testing::Test {
  protected:
@@ -38,14 +34,8 @@ class CalibCli : public ::testing::Test {
 
   std::string Path(const std::string& name) const { return (dir_ / name).string(); }
 
-  // Runs `drogue ARGUMENTS`, capturing stdout, stderr and the exit status.
-  CommandRun Drogue(const std::string& arguments) const {
-    const std::string command = std::string(DROGUE_EXE) + " " + arguments + " >" +
-                                Path("stdout") + " 2>" + Path("stderr");
-    const int status = std::system(command.c_str());
-    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, Read(Path("stdout")),
-            Read(Path("stderr"))};
-  }
+  // Runs `drogue ARGUMENTS` (run_drogue.h).
+  static CommandRun Drogue(const std::string& arguments) { return RunDrogue(arguments); }
 
   static std::string Read(const std::string& path) {
     std::ostringstream text;

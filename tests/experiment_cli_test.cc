@@ -12,32 +12,11 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "run_drogue.h"
+
 namespace {
 
 namespace fs = std::filesystem;
-
-struct CommandRun {
-  int exit_code = -1;
-  std::string out, err;
-};
-
-CommandRun RunDrogue(const std::string& arguments) {
-  const std::string err_path =
-      (fs::temp_directory_path() / "drogue_experiment_cli_test_stderr").string();
-  const std::string command = std::string(DROGUE_EXE) + " " + arguments + " 2>" + err_path;
-  CommandRun run;
-  std::FILE* pipe = popen(command.c_str(), "r");
-  if (pipe == nullptr) return run;
-  char buffer[4096];
-  for (std::size_t n; (n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0;) run.out.append(buffer, n);
-  const int status = pclose(pipe);
-  run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::stringstream err;
-  err << std::ifstream(err_path).rdbuf();
-  run.err = err.str();
-  fs::remove(err_path);
-  return run;
-}
 
 TEST(ExperimentCli, SmokeRunPrintsAndWritesTheExperimentJson) {
   const fs::path out = fs::temp_directory_path() / "drogue_experiment_cli_test";

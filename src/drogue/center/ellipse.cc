@@ -10,17 +10,6 @@
 namespace drogue {
 namespace {
 
-// First-order geometric distance of `p` to the ellipse `e` (see the header).
-double SampsonDistance(const EllipseFitResult& e, cv::Point2d p) {
-  const double angle = e.angle_deg * CV_PI / 180;
-  const double dx = p.x - e.center_px.x, dy = p.y - e.center_px.y;
-  const double x = std::cos(angle) * dx + std::sin(angle) * dy;
-  const double y = -std::sin(angle) * dx + std::cos(angle) * dy;
-  const double a2 = e.semi_axis1_px * e.semi_axis1_px, b2 = e.semi_axis2_px * e.semi_axis2_px;
-  const double f = x * x / a2 + y * y / b2 - 1;
-  const double gradient = 2 * std::hypot(x / a2, y / b2);
-  return gradient > 0 ? std::abs(f) / gradient : std::sqrt(std::min(a2, b2));
-}
 
 bool FitOnce(const EllipseFitOptions& options, const std::vector<cv::Point2d>& points,
              EllipseFitResult* e) {
@@ -40,6 +29,17 @@ bool FitOnce(const EllipseFitOptions& options, const std::vector<cv::Point2d>& p
 }
 
 }  // namespace
+
+double SampsonDistance(const EllipseFitResult& e, cv::Point2d p) {
+  const double angle = e.angle_deg * CV_PI / 180;
+  const double dx = p.x - e.center_px.x, dy = p.y - e.center_px.y;
+  const double x = std::cos(angle) * dx + std::sin(angle) * dy;
+  const double y = -std::sin(angle) * dx + std::cos(angle) * dy;
+  const double a2 = e.semi_axis1_px * e.semi_axis1_px, b2 = e.semi_axis2_px * e.semi_axis2_px;
+  const double f = x * x / a2 + y * y / b2 - 1;
+  const double gradient = 2 * std::hypot(x / a2, y / b2);
+  return gradient > 0 ? std::abs(f) / gradient : std::sqrt(std::min(a2, b2));
+}
 
 void RadialEdgeOptions::Check() const {
   CheckInput(std::isfinite(min_radius_px) && min_radius_px >= 0,

@@ -83,9 +83,12 @@ struct EllipseFitResult {
   int num_inliers = 0;
 };
 
-// Fits an ellipse to `points_px`, then repeatedly refits to the points near the last fit.
-// Distances are first-order geometric (Sampson): |F(p)| / |grad F(p)| with
-// F = (x'/a)^2 + (y'/b)^2 - 1 in the ellipse's frame, accurate near the ellipse.
+// First-order geometric (Sampson) distance of `p` to the ellipse `e`: |F(p)| / |grad F(p)|
+// with F = (x'/a)^2 + (y'/b)^2 - 1 in the ellipse's frame, pixels; accurate near the ellipse.
+double SampsonDistance(const EllipseFitResult& e, cv::Point2d p);
+
+// Fits an ellipse to `points_px`, then repeatedly refits to the points near the last fit,
+// measuring distances with SampsonDistance.
 EllipseFitResult FitEllipseToPoints(const EllipseFitOptions& options,
                                     const std::vector<cv::Point2d>& points_px);
 

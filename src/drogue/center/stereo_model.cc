@@ -13,23 +13,11 @@
 namespace drogue {
 namespace {
 
-// Distance of `p` to the ellipse `e`, first order (the Sampson distance of ellipse.h).
-double EllipseDistancePx(const EllipseFitResult& e, cv::Point2d p) {
-  const double angle = e.angle_deg * CV_PI / 180;
-  const double dx = p.x - e.center_px.x, dy = p.y - e.center_px.y;
-  const double x = std::cos(angle) * dx + std::sin(angle) * dy;
-  const double y = -std::sin(angle) * dx + std::cos(angle) * dy;
-  const double a2 = e.semi_axis1_px * e.semi_axis1_px, b2 = e.semi_axis2_px * e.semi_axis2_px;
-  const double gradient = 2 * std::hypot(x / a2, y / b2);
-  return gradient > 0 ? std::abs(x * x / a2 + y * y / b2 - 1) / gradient
-                      : std::sqrt(std::min(a2, b2));
-}
-
 // The points the ellipse fit kept: those within its final outlier threshold.
 std::vector<cv::Point2d> EllipseInliers(const EllipseFitOptions& options, const EllipseFitResult& e,
                                         const std::vector<cv::Point2d>& points) {
   std::vector<double> distances;
-  for (const cv::Point2d& p : points) distances.push_back(EllipseDistancePx(e, p));
+  for (const cv::Point2d& p : points) distances.push_back(SampsonDistance(e, p));
   std::vector<double> sorted = distances;
   std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
   const double max_distance = std::max(options.outlier_min_distance_px,
@@ -285,7 +273,7 @@ double CircleToEllipsePx(const Rectification& rect, const CircleFit3d& circle,
     const cv::Vec3d p =
         circle.center_rect_mm + circle.radius_mm * (std::cos(a) * e1 + std::sin(a) * e2);
     worst =
-        std::max(worst, EllipseDistancePx(ellipse_rect, ProjectRectified(rect, origin_rect_mm, p)));
+        std::max(worst, SampsonDistance(ellipse_rect, ProjectRectified(rect, origin_rect_mm, p)));
   }
   return worst;
 }
