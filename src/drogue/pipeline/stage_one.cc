@@ -26,14 +26,17 @@ StageOneResult StageOne::Next(const cv::Mat& left_gray_full) {
       result.box_full_px = tracked.box_full_px;
       return result;
     }
-    result.message = "track: " + tracked.message + "; ";
+    result.message = "track: " + tracked.message;
   }
   timer.Restart();
   const DetectionResult detection = detector_->Detect(left_gray_full);
   result.detect_ms = timer.ElapsedMs();
   result.detected = true;
+  auto add = [&](const std::string& part) {
+    result.message += (result.message.empty() ? "" : "; ") + part;
+  };
   if (!detection.success) {
-    result.message += "detect: " + detection.message;
+    add("detect: " + detection.message);
     return result;
   }
   const cv::Rect2d image(0, 0, left_gray_full.cols, left_gray_full.rows);
@@ -41,7 +44,7 @@ StageOneResult StageOne::Next(const cv::Mat& left_gray_full) {
   try {
     tracker_.Init(left_gray_full, result.box_full_px);
   } catch (const InputError& e) {  // a detection KCF cannot start on (e.g. at the border)
-    result.message += std::string("track: ") + e.what();
+    add(std::string("track: ") + e.what());
     return result;
   }
   result.found = true;
