@@ -36,3 +36,10 @@ if(TARGET test_e2e_experiment_cli)
   add_dependencies(test_e2e_experiment_cli drogue)
   target_compile_definitions(test_e2e_experiment_cli PRIVATE DROGUE_EXE="$<TARGET_FILE:drogue>")
 endif()
+
+# drogue locate (detector, no box) and drogue track on a rendered smoke dataset; bad input.
+drogue_add_test(e2e locate_cli SRCS locate_cli_test.cc DEPS drogue_dataset nlohmann_json::nlohmann_json)
+if(TARGET test_e2e_locate_cli)
+  add_dependencies(test_e2e_locate_cli drogue)
+  target_compile_definitions(test_e2e_locate_cli PRIVATE DROGUE_EXE="$<TARGET_FILE:drogue>")
+endif()

@@ -1,0 +1,77 @@
+// End-to-end: `drogue render` a smoke dataset, then `drogue locate` (with the detector, no
+// box) and `drogue track` on it find the ground-truth center; bad input exits with 2.
+#include <filesystem>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "drogue/dataset/dataset.h"
+#include "run_drogue.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// The default method's error on a smoke frame is ~0.02 px; 0.2 px leaves room for noise.
+constexpr double kCenterTolerancePx = 0.2;
+
+class LocateCli : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = fs::temp_directory_path() / ("drogue_locate_cli_test_" + std::to_string(getpid()));
+    const CommandRun render = RunDrogue("render --scenario smoke --out " + dir_.string());
+    ASSERT_EQ(render.exit_code, 0) << render.err;
+  }
+  static void TearDownTestSuite() { fs::remove_all(dir_); }
+  static std::string Frame(const std::string& side) {
+    return drogue::FramePath(dir_.string(), side, 0);
+  }
+  static fs::path dir_;
+};
+fs::path LocateCli::dir_;
+
+TEST_F(LocateCli, FindsTheGroundTruthCenterWithoutABox) {
+  const CommandRun run = RunDrogue("locate --calib " + (dir_ / "calib.yaml").string() +
+                                   " --left " + Frame("left") + " --right " + Frame("right"));
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const nlohmann::json j = nlohmann::json::parse(run.out);
+  ASSERT_EQ(j["status"], "ok") << run.out;
+  const auto truth = *drogue::Dataset::Open(dir_.string()).GroundTruthFor(0);
+  EXPECT_NEAR(j["center_px"][0].get<double>(), truth.center_px.x, kCenterTolerancePx);
+  EXPECT_NEAR(j["center_px"][1].get<double>(), truth.center_px.y, kCenterTolerancePx);
+  EXPECT_NEAR(j["center_mm"][2].get<double>(), truth.center_in_left_mm.z, 2.0);
+}
+
+TEST_F(LocateCli, TracksEveryFrameOfTheDataset) {
+  const CommandRun run = RunDrogue("track " + dir_.string());
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const drogue::Dataset dataset = drogue::Dataset::Open(dir_.string());
+  std::stringstream lines(run.out);
+  std::string line;
+  int count = 0;
+  while (std::getline(lines, line)) {
+    const nlohmann::json j = nlohmann::json::parse(line);
+    const auto truth = *dataset.GroundTruthFor(j["frame"].get<int>());
+    ASSERT_EQ(j["status"], "ok") << line;
+    EXPECT_NEAR(j["center_px"][0].get<double>(), truth.center_px.x, kCenterTolerancePx);
+    EXPECT_NEAR(j["center_px"][1].get<double>(), truth.center_px.y, kCenterTolerancePx);
+    ++count;
+  }
+  EXPECT_EQ(count, dataset.num_frames());
+}
+
+TEST_F(LocateCli, RejectsABadBoxAndAMissingImageWithExitTwo) {
+  const std::string calib = (dir_ / "calib.yaml").string();
+  const CommandRun small = RunDrogue("locate --calib " + calib + " --left " + Frame("left") +
+                                     " --right " + Frame("right") + " --box 1,1,5,5");
+  EXPECT_EQ(small.exit_code, 2);
+  EXPECT_NE(small.err.find("too small"), std::string::npos) << small.err;
+  const CommandRun missing = RunDrogue("locate --calib " + calib + " --left /nonexistent.png --right " +
+                                       Frame("right"));
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_NE(missing.err.find("/nonexistent.png"), std::string::npos) << missing.err;
+  EXPECT_TRUE(missing.out.empty());
+}
+
+}  // namespace
