@@ -37,17 +37,6 @@ bool LooksLikeFileStorage(const std::string& text) {
   return head.rfind("%YAML", 0) == 0 || head.rfind("<", 0) == 0 || head.rfind("{", 0) == 0;
 }
 
-cv::FileStorage OpenStorage(const std::string& path) {
-  cv::FileStorage fs;
-  try {
-    fs.open(path, cv::FileStorage::READ);
-  } catch (const cv::Exception&) {
-    throw InputError(path + ": not a readable OpenCV YAML/XML calibration file");
-  }
-  CheckInput(fs.isOpened(), path + ": cannot open calibration file");
-  return fs;
-}
-
 std::string SizeText(cv::Size size) {
   return std::to_string(size.width) + "x" + std::to_string(size.height);
 }
@@ -245,7 +234,7 @@ CalibrationFormat DetectCalibrationFormat(const std::string& path) {
   CheckInput(LooksLikeFileStorage(text),
              path + ": not a recognized calibration file (expected the canonical YAML, OpenCV "
                     "stereo_calib's intrinsics.yml or Bouguet's Calib_Results_stereo.m)");
-  const cv::FileStorage fs = OpenStorage(path);
+  const cv::FileStorage fs = OpenCalibrationStorage(path);
   if (!fs["K1"].empty()) return CalibrationFormat::kCanonical;
   if (!fs["M1"].empty()) return CalibrationFormat::kOpenCvSample;
   throw InputError(path + ": has neither key K1 (canonical calibration) nor M1 (OpenCV "
@@ -255,9 +244,9 @@ CalibrationFormat DetectCalibrationFormat(const std::string& path) {
 StereoRig ImportOpenCvStereoCalib(const std::string& intrinsics_path,
                                   const std::string& extrinsics_path,
                                   std::optional<cv::Size> image_size) {
-  const cv::FileStorage intrinsics = OpenStorage(intrinsics_path);
+  const cv::FileStorage intrinsics = OpenCalibrationStorage(intrinsics_path);
   const std::string& rt_path = extrinsics_path.empty() ? intrinsics_path : extrinsics_path;
-  const cv::FileStorage extrinsics = OpenStorage(rt_path);
+  const cv::FileStorage extrinsics = OpenCalibrationStorage(rt_path);
   StereoRig rig;
   rig.K1 = ReadStorage3x3(intrinsics, intrinsics_path, "M1");
   CheckFocalLengths(rig.K1, intrinsics_path + ": key M1");

@@ -42,7 +42,7 @@ int ReadInt(const cv::FileStorage& fs, const std::string& path, const std::strin
 
 }  // namespace
 
-StereoRig ReadStereoRig(const std::string& path) {
+cv::FileStorage OpenCalibrationStorage(const std::string& path) {
   cv::FileStorage fs;
   try {
     fs.open(path, cv::FileStorage::READ);
@@ -50,6 +50,11 @@ StereoRig ReadStereoRig(const std::string& path) {
     throw InputError(path + ": not a readable OpenCV YAML/XML calibration file");
   }
   CheckInput(fs.isOpened(), path + ": cannot open calibration file");
+  return fs;
+}
+
+StereoRig ReadStereoRig(const std::string& path) {
+  const cv::FileStorage fs = OpenCalibrationStorage(path);
   StereoRig rig;
   rig.image_size.width = ReadInt(fs, path, "image_width");
   rig.image_size.height = ReadInt(fs, path, "image_height");

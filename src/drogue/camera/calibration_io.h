@@ -7,6 +7,8 @@
 
 #include <string>
 
+#include <opencv2/core/persistence.hpp>
+
 #include "drogue/camera/stereo_rig.h"
 
 namespace drogue {
@@ -14,6 +16,10 @@ namespace drogue {
 // Reads and checks a canonical calibration file. Throws InputError naming the file and the
 // problem (unreadable, missing key, wrong matrix size, non-finite value, bad rig).
 StereoRig ReadStereoRig(const std::string& path);
+
+// Opens an OpenCV FileStorage file for reading. Throws InputError naming the file if it
+// cannot be opened or parsed.
+cv::FileStorage OpenCalibrationStorage(const std::string& path);
 
 // Writes the canonical file. Throws InputError if the file cannot be written.
 void WriteStereoRig(const StereoRig& rig, const std::string& path);
