@@ -1,6 +1,7 @@
 #include "drogue/camera/calibration_io.h"
 
 #include <cmath>
+#include <filesystem>
 
 #include <opencv2/core/persistence.hpp>
 
@@ -43,6 +44,8 @@ int ReadInt(const cv::FileStorage& fs, const std::string& path, const std::strin
 }  // namespace
 
 cv::FileStorage OpenCalibrationStorage(const std::string& path) {
+  // Checked first: OpenCV would log its own line about a missing file.
+  CheckInput(std::filesystem::is_regular_file(path), path + ": no such calibration file");
   cv::FileStorage fs;
   try {
     fs.open(path, cv::FileStorage::READ);
