@@ -109,6 +109,7 @@ SequenceSummary RunSequence(const SequenceOptions& options, FrameSource& source,
     } else {
       // Stage 1: the box, from the ground truth or from detection and tracking.
       std::optional<cv::Rect2d> box;
+      bool box_was_tracked = false;
       std::vector<std::pair<std::string, double>> stage_one_ms;
       if (options.box_from_groundtruth) {
         const std::optional<GroundTruthRow> truth = source.GroundTruthFor(frame.id);
@@ -124,10 +125,22 @@ SequenceSummary RunSequence(const SequenceOptions& options, FrameSource& source,
         if (found.detected) stage_one_ms.emplace_back("detect", found.detect_ms);
         if (found.track_ms > 0) stage_one_ms.emplace_back("track", found.track_ms);
         if (found.found) box = found.box_full_px;
+        box_was_tracked = found.found && !found.detected;
         result.message = found.message;
       }
       if (box && box->area() > 0) {
-        const LocateResult located = locator.Locate(frame.left, frame.right, *box);
+        LocateResult located = locator.Locate(frame.left, frame.right, *box);
+        if (!located.success && box_was_tracked) {
+          // The tracked box holds no drogue: detect in this very frame and try again (its
+          // failed attempt is timed as "retry").
+          stage_one_ms.emplace_back("retry", located.timing_ms.back().second);
+          stage_one->Feedback(false);
+          const StageOneResult again = stage_one->Next(frame.left);
+          summary.detections += again.detected;
+          stage_one_ms.emplace_back("detect", again.detect_ms);
+          if (again.found) located = locator.Locate(frame.left, frame.right, again.box_full_px);
+          if (!again.found) result.message = again.message;
+        }
         if (stage_one) stage_one->Feedback(located.success);
         const std::string stage_one_message = result.message;
         result = locator.ToFrameResult(frame.id, located);

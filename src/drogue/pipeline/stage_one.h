@@ -1,7 +1,7 @@
 // Stage 1 of the paper (section 2.1) in the per-frame loop: detect the drogue when not
 // tracking, track it with KCF otherwise, and stop tracking when stages 2-3 do not find the
-// drogue in the tracked box (so that the next frame detects again: a frame with no drogue
-// is "lost", never a guess).
+// drogue in the tracked box (the sequence runner then detects again in the same frame; a
+// frame with no drogue is "lost", never a guess).
 #pragma once
 
 #include <string>
