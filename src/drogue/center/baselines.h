@@ -12,6 +12,7 @@ namespace drogue {
 class BoxCenterEstimator : public CenterEstimator {
  public:
   bool NeedsDepth() const override { return false; }
+  bool NeedsRoiPair() const override { return false; }
   CenterResult Estimate(const CenterInput& input) const override;
 };
 
@@ -34,6 +35,7 @@ class EllipseCenterEstimator : public CenterEstimator {
  public:
   explicit EllipseCenterEstimator(const EllipseCenterOptions& options);
   bool NeedsDepth() const override { return false; }
+  bool NeedsRoiPair() const override { return false; }
   CenterResult Estimate(const CenterInput& input) const override;
 
  private:

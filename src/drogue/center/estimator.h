@@ -37,7 +37,7 @@ struct CenterInput {
   const cv::Mat& left_raw;        // full raw left image, CV_8UC1
   const cv::Mat& right_raw;       // full raw right image, CV_8UC1
   cv::Rect2d box_raw_px;          // the compensated ROI box, raw left pixels
-  const RoiPair& roi;             // rectified ROI pair (valid when the method needs depth)
+  const RoiPair& roi;             // rectified ROI pair (built when the method needs it)
   const DepthMapResult& depth;    // depth map of the ROI (valid when the method needs depth)
 };
 
@@ -70,6 +70,8 @@ class CenterEstimator {
   virtual ~CenterEstimator() = default;
   // Whether the pipeline must match the ROI pair and build the depth map for this method.
   virtual bool NeedsDepth() const = 0;
+  // Whether the pipeline must build the rectified ROI pair (implied by NeedsDepth).
+  virtual bool NeedsRoiPair() const = 0;
   virtual CenterResult Estimate(const CenterInput& input) const = 0;
 };
 

@@ -57,6 +57,7 @@ class PaperCenterEstimator : public CenterEstimator {
  public:
   explicit PaperCenterEstimator(const PaperCenterOptions& options);
   bool NeedsDepth() const override { return true; }
+  bool NeedsRoiPair() const override { return true; }
   CenterResult Estimate(const CenterInput& input) const override;
 
  private:

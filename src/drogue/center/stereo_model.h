@@ -120,6 +120,7 @@ class StereoModelCenterEstimator : public CenterEstimator {
  public:
   explicit StereoModelCenterEstimator(const StereoModelOptions& options);
   bool NeedsDepth() const override { return false; }
+  bool NeedsRoiPair() const override { return true; }
   CenterResult Estimate(const CenterInput& input) const override;
 
  private:

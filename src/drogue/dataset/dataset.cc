@@ -8,6 +8,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "drogue/camera/calibration_io.h"
+#include "drogue/dataset/image_io.h"
 #include "drogue/util/error.h"
 
 namespace drogue {
@@ -111,17 +112,11 @@ Dataset::Frame Dataset::Load(int id) const {
       error = path + ": missing";
     } else {
       try {
-        *image = cv::imread(path, cv::IMREAD_GRAYSCALE);
-      } catch (const cv::Exception&) {
+        *image = ReadGrayImage(path);
+        CheckImageSize(rig_, image->size(), path);
+      } catch (const InputError& e) {  // reported in the frame, not thrown: the run goes on
         image->release();
-      }
-      if (image->empty()) {
-        error = path + ": unreadable or empty image";
-      } else if (image->size() != rig_.image_size) {
-        error = path + ": image is " + std::to_string(image->cols) + "x" +
-                std::to_string(image->rows) + ", calibration says " +
-                std::to_string(rig_.image_size.width) + "x" +
-                std::to_string(rig_.image_size.height);
+        error = e.what();
       }
     }
     if (!error.empty()) frame.error += (frame.error.empty() ? "" : "; ") + error;

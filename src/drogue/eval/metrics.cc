@@ -8,6 +8,7 @@
 #include <set>
 
 #include "drogue/util/error.h"
+#include "drogue/util/statistics.h"
 
 namespace drogue {
 namespace {
@@ -61,16 +62,6 @@ nlohmann::json OrNull(const std::optional<double>& value) {
 }
 
 }  // namespace
-
-double Percentile(std::vector<double> values, double p) {
-  CheckInput(!values.empty(), "Percentile: no values");
-  CheckInput(p >= 0 && p <= 100, "Percentile: p must be in [0,100]");
-  std::sort(values.begin(), values.end());
-  const double position = p / 100 * (values.size() - 1);
-  const std::size_t below = static_cast<std::size_t>(std::floor(position));
-  const std::size_t above = std::min(below + 1, values.size() - 1);
-  return values[below] + (position - below) * (values[above] - values[below]);
-}
 
 EvalReport Evaluate(const std::vector<GroundTruthRow>& ground_truth,
                     const std::vector<FrameResult>& results, const ReadReport& read_report) {

@@ -12,9 +12,8 @@
 // where center_mm is present, the 3D error |X - X_gt| (mm) and the optical-axis error
 // Z - Z_gt (mm). RMS(x) = sqrt(mean(x²)).
 //
-// Percentiles (median, p95) interpolate linearly between order statistics, as numpy's
-// default: for the sorted n values x_0..x_{n-1}, the p-th percentile is at position
-// p/100 * (n - 1), between x_floor and x_ceil.
+// Percentiles (median, p95) are util/statistics.h's: linear interpolation between order
+// statistics, as numpy's default.
 //
 // Confidence calibration: sigma_px predicts the 1-sigma error per image axis
 // (dataset/results.h), so over the ok frames that carry sigma_px,
@@ -59,9 +58,6 @@ struct EvalReport {
   std::vector<MalformedLine> malformed;  // from ReadReport
   std::vector<MethodMetrics> methods;    // in order of first appearance in the results
 };
-
-// The linear-interpolation percentile defined above, p in [0,100]; `values` non-empty.
-double Percentile(std::vector<double> values, double p);
 
 // Joins and measures as described above. Throws InputError if a frame appears twice in the
 // ground truth.

@@ -139,17 +139,6 @@ TEST(Evaluate, RejectsGroundTruthWithARepeatedFrame) {
   EXPECT_THROW(Evaluate({Truth(0, 1, 1), Truth(0, 2, 2)}, {}, ReadReport{}), InputError);
 }
 
-TEST(Percentile, InterpolatesBetweenOrderStatisticsLikeNumpy) {
-  // numpy.percentile([4, 1, 3, 2], [0, 50, 95, 100]) = [1, 2.5, 3.85, 4]
-  const std::vector<double> values = {4, 1, 3, 2};
-  EXPECT_NEAR(Percentile(values, 0), 1, kTolerance);
-  EXPECT_NEAR(Percentile(values, 50), 2.5, kTolerance);
-  EXPECT_NEAR(Percentile(values, 95), 3.85, kTolerance);
-  EXPECT_NEAR(Percentile(values, 100), 4, kTolerance);
-  EXPECT_NEAR(Percentile({7}, 95), 7, kTolerance);
-  EXPECT_THROW(Percentile({}, 50), InputError);
-}
-
 TEST(EvalReportOutput, JsonAndTableCarryTheFiguresAndTheMalformedLines) {
   const EvalReport report = HandMadeReport();
   const nlohmann::json j = ToJson(report);

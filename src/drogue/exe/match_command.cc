@@ -1,14 +1,13 @@
 // `drogue match IMG1 IMG2 [--rectified] [--features N] [--no-gms] [--min-disparity D]
 // [--max-disparity D]`: ORB + GMS matches between two images, one JSON object per match.
 #include <cstdio>
-#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <string>
 
 #include <nlohmann/json.hpp>
-#include <opencv2/imgcodecs.hpp>
 
+#include "drogue/dataset/image_io.h"
 #include "drogue/exe/commands.h"
 #include "drogue/match/feature_match.h"
 #include "drogue/match/rectified_filter.h"
@@ -26,14 +25,6 @@ struct MatchArgs {
   RectifiedFilterOptions filter;
 };
 
-cv::Mat ReadGray(const std::string& path) {
-  CheckInput(std::filesystem::is_regular_file(path),
-             "cannot read image '" + path + "': no such file");
-  const cv::Mat image = cv::imread(path, cv::IMREAD_GRAYSCALE);
-  CheckInput(!image.empty(), "cannot read image '" + path + "'");
-  return image;
-}
-
 void PrintMatches(const std::vector<PointMatch>& matches) {
   for (const PointMatch& m : matches) {
     const nlohmann::ordered_json line = {
@@ -47,8 +38,8 @@ void RunMatch(MatchArgs args) {
   if (args.rectified) args.match.row_band_px = args.filter.max_row_difference_px;
   args.match.Check();
   args.filter.Check();
-  const cv::Mat image1 = ReadGray(args.image1_path);
-  const cv::Mat image2 = ReadGray(args.image2_path);
+  const cv::Mat image1 = ReadGrayImage(args.image1_path);
+  const cv::Mat image2 = ReadGrayImage(args.image2_path);
   const FeatureMatchResult matched = MatchFeatures(args.match, image1, image2);
   std::fprintf(stderr,
                "drogue match: keypoints %d / %d, putative %d, GMS inliers %d "

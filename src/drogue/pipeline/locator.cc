@@ -49,8 +49,10 @@ void Locator::RunStages(const cv::Mat& left_raw, const cv::Mat& right_raw,
           ? CompensateBox(options_.compensation, box_raw_px, ResizeScale(box_raw_px.width),
                           rig_.image_size)
           : (box_raw_px & image);
-  out.roi = MakeRoiPair(options_.roi, rig_, rect_, left_raw, right_raw, out.roi_box_raw_px);
-  lap("roi");
+  if (estimator_->NeedsRoiPair()) {
+    out.roi = MakeRoiPair(options_.roi, rig_, rect_, left_raw, right_raw, out.roi_box_raw_px);
+    lap("roi");
+  }
   const cv::Mat empty;
   const CenterInput input{rig_, rect_, left_raw, right_raw, out.roi_box_raw_px, out.roi, out.depth};
   if (estimator_->NeedsDepth()) {

@@ -6,7 +6,8 @@
 //   disparity range, sub-pixel disparity)--> --depth (triangulate, gate, rasterize)-->
 //   depth map --center (the method's estimator)--> center_px
 //
-// Methods that need no depth (box, ellipse) skip the matching and depth stages.
+// Methods that need no depth skip the matching and depth stages (stereo-model), and those
+// that need no ROI pair skip it too (box, ellipse).
 #pragma once
 
 #include <memory>

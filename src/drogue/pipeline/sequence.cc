@@ -7,9 +7,19 @@
 #include "drogue/camera/calibration_io.h"
 #include "drogue/pipeline/groundtruth_box.h"
 #include "drogue/util/error.h"
+#include "drogue/util/statistics.h"
 #include "drogue/util/timer.h"
 
 namespace drogue {
+namespace {
+
+// Median and 95th percentile; zeros for no times.
+StageTiming SummarizeTimes(const std::vector<double>& times_ms) {
+  if (times_ms.empty()) return {};
+  return {Percentile(times_ms, 50), Percentile(times_ms, 95)};
+}
+
+}  // namespace
 
 bool DatasetSource::Next(Dataset::Frame& frame) {
   if (next_ >= dataset_.frame_ids().size()) return false;
@@ -67,18 +77,6 @@ void SequenceOptions::Check() const {
   CheckInput(groundtruth_outline_diameter_mm > 0,
              "sequence: groundtruth_outline_diameter_mm must be positive");
   CheckInput(groundtruth_depth_mm >= 0, "sequence: groundtruth_depth_mm must be non-negative");
-}
-
-StageTiming SummarizeTimes(std::vector<double> times_ms) {
-  if (times_ms.empty()) return {};
-  std::sort(times_ms.begin(), times_ms.end());
-  auto quantile = [&](double q) {
-    const double position = q * (times_ms.size() - 1);
-    const std::size_t below = static_cast<std::size_t>(position);
-    const std::size_t above = std::min(below + 1, times_ms.size() - 1);
-    return times_ms[below] + (position - below) * (times_ms[above] - times_ms[below]);
-  };
-  return {quantile(0.5), quantile(0.95)};
 }
 
 SequenceSummary RunSequence(const SequenceOptions& options, FrameSource& source,

@@ -105,7 +105,4 @@ SequenceSummary RunSequence(const SequenceOptions& options, FrameSource& source,
                             ResultsWriter& writer,
                             const std::function<void(int, int)>& on_frame = {});
 
-// Median and 95th percentile (linear interpolation between order statistics).
-StageTiming SummarizeTimes(std::vector<double> times_ms);
-
 }  // namespace drogue
