@@ -63,6 +63,9 @@ struct CenterResult {
   std::optional<double> sigma_px;                // predicted 1-sigma error per axis, px
   MidlineFit horizontal, vertical;               // paper methods only
   std::vector<cv::Point2d> edge_points_px;       // ellipse method: the fitted points
+  // The box of the drogue's outline as measured by the method (raw left pixels), where the
+  // method measures the outline: stage 1 corrects the tracker's size with it.
+  std::optional<cv::Rect2d> outline_box_px;
 };
 
 class CenterEstimator {
