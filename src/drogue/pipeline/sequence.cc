@@ -19,6 +19,63 @@ StageTiming SummarizeTimes(const std::vector<double>& times_ms) {
   return {Percentile(times_ms, 50), Percentile(times_ms, 95)};
 }
 
+// The time of a located frame's stages ("total"), ms.
+double TotalMs(const LocateResult& located) {
+  return located.timing_ms.empty() ? 0 : located.timing_ms.back().second;
+}
+
+// Stage 1 and stages 2-3 of one frame (pipeline/stage_one.h): the tracked box first; when it
+// holds no drogue, or nothing is tracked, the detector's candidates in turn until one is
+// verified. Returns the located result of the box taken, or of the last box tried (then not
+// a success); none when there was no box at all. Stage-1 times go to `stage_ms` (failed
+// attempts of stages 2-3 as "retry"), what went wrong to `message`.
+std::optional<LocateResult> LocateWithStageOne(const Locator& locator, StageOne& stage_one,
+                                               const Dataset::Frame& frame,
+                                               std::vector<std::pair<std::string, double>>* stage_ms,
+                                               std::string* message, int* detections) {
+  auto note = [&](const std::string& part) {
+    if (!part.empty()) *message += (message->empty() ? "" : "; ") + part;
+  };
+  double retry_ms = 0;
+  auto finish = [&](std::optional<LocateResult> located) {
+    if (retry_ms > 0) stage_ms->emplace_back("retry", retry_ms);
+    return located;
+  };
+  const TrackStep tracked = stage_one.Track(frame.left);
+  if (tracked.ms > 0) stage_ms->emplace_back("track", tracked.ms);
+  note(tracked.message);
+  std::optional<LocateResult> located;
+  if (tracked.box_full_px) {
+    located = locator.Locate(frame.left, frame.right, *tracked.box_full_px);
+    if (located->success) {
+      note(stage_one.Found(frame.left, *tracked.box_full_px, located->center.outline_box_px));
+      return finish(std::move(located));
+    }
+    stage_one.Lost();
+    retry_ms += TotalMs(*located);
+    note("tracked box: " + located->message);
+  }
+  const DetectStep detected = stage_one.Detect(frame.left);
+  ++*detections;
+  stage_ms->emplace_back("detect", detected.ms);
+  note(detected.message);
+  for (const Candidate& candidate : detected.candidates) {
+    if (located) retry_ms += TotalMs(*located);
+    located = locator.Locate(frame.left, frame.right, candidate.box_full_px);
+    if (stage_one.Verifies(candidate, located->success, located->center.confidence)) {
+      note(stage_one.Found(frame.left, candidate.box_full_px, located->center.outline_box_px));
+      return finish(std::move(located));
+    }
+    if (located->success) {  // a weak candidate that stages 2-3 are not sure enough of
+      located->success = false;
+      located->message = "weak detection (score " + cv::format("%.1f", candidate.score) +
+                         ") not confirmed: confidence " +
+                         cv::format("%.2f", located->center.confidence);
+    }
+  }
+  return finish(std::move(located));
+}
+
 }  // namespace
 
 bool DatasetSource::Next(Dataset::Frame& frame) {
@@ -106,43 +163,28 @@ SequenceSummary RunSequence(const SequenceOptions& options, FrameSource& source,
       ++summary.unreadable;
     } else {
       // Stage 1: the box, from the ground truth or from detection and tracking.
-      std::optional<cv::Rect2d> box;
-      bool box_was_tracked = false;
+      std::optional<LocateResult> located;
       std::vector<std::pair<std::string, double>> stage_one_ms;
+      std::string stage_one_message;
       if (options.box_from_groundtruth) {
         const std::optional<GroundTruthRow> truth = source.GroundTruthFor(frame.id);
-        if (truth) {
-          box = GroundTruthBox(source.rig(), *truth, options.groundtruth_outline_diameter_mm,
-                               options.groundtruth_depth_mm) & image;
+        const cv::Rect2d box =
+            truth ? GroundTruthBox(source.rig(), *truth, options.groundtruth_outline_diameter_mm,
+                                   options.groundtruth_depth_mm) & image
+                  : cv::Rect2d();
+        if (box.area() > 0) {
+          located = locator.Locate(frame.left, frame.right, box);
         } else {
-          result.message = "frame " + std::to_string(frame.id) + ": no ground truth for the box";
+          stage_one_message = "frame " + std::to_string(frame.id) + ": no ground truth for the box";
         }
       } else {
-        const StageOneResult found = stage_one->Next(frame.left);
-        summary.detections += found.detected;
-        if (found.detected) stage_one_ms.emplace_back("detect", found.detect_ms);
-        if (found.track_ms > 0) stage_one_ms.emplace_back("track", found.track_ms);
-        if (found.found) box = found.box_full_px;
-        box_was_tracked = found.found && !found.detected;
-        result.message = found.message;
+        located = LocateWithStageOne(locator, *stage_one, frame, &stage_one_ms,
+                                     &stage_one_message, &summary.detections);
       }
-      if (box && box->area() > 0) {
-        LocateResult located = locator.Locate(frame.left, frame.right, *box);
-        if (!located.success && box_was_tracked) {
-          // The tracked box holds no drogue: detect in this very frame and try again (its
-          // failed attempt is timed as "retry").
-          stage_one_ms.emplace_back("retry", located.timing_ms.back().second);
-          stage_one->Feedback(false);
-          const StageOneResult again = stage_one->Next(frame.left);
-          summary.detections += again.detected;
-          stage_one_ms.emplace_back("detect", again.detect_ms);
-          if (again.found) located = locator.Locate(frame.left, frame.right, again.box_full_px);
-          if (!again.found) result.message = again.message;
-        }
-        if (stage_one) stage_one->Feedback(located.success);
-        const std::string stage_one_message = result.message;
-        result = locator.ToFrameResult(frame.id, located);
-        if (!located.success && !stage_one_message.empty()) {
+      result.message = stage_one_message;
+      if (located) {
+        result = locator.ToFrameResult(frame.id, *located);
+        if (!located->success && !stage_one_message.empty()) {
           result.message = stage_one_message + "; " + result.message;
         }
         if (filter && result.ok && result.center_in_left_mm && result.axis_in_left) {
