@@ -25,10 +25,14 @@ const std::string kData = DROGUE_EVAL_TESTDATA_DIR;
 //   rms u = sqrt(10/3), rms v = sqrt(16/3), radial {5,0,1}: mean 2, median 1,
 //   p95 = 1 + 0.9*(5-1) = 4.6, max 5;
 //   center_mm on frames 0, 1 with errors (3,0,4), (0,0,0): rms 3d = sqrt(25/2), rms z = sqrt(8);
-//   sigma 2, 1 on frames 0, 1: sqrt(mean(25/2, 0)) / sqrt((4+1)/2) = 2.5/sqrt(2.5) = sqrt(2.5).
+//   sigma 2, 1 on frames 0, 1: sqrt(mean(25/2, 0)) / sqrt((4+1)/2) = 2.5/sqrt(2.5) = sqrt(2.5);
+//   no boxes: wrong box 0, 1, 2, never acquired; frame 9 is a false ok; the loss at 3 is never
+//   reacquired (frame 4 has no result).
 // Method "box", frames 0..4 (line 15, ok without center, and line 16 are malformed):
 //   errors (2,0), (-2,0), (0,1), (0,-1), (0,0): rms u = sqrt(8/5), rms v = sqrt(2/5),
-//   radial {2,2,1,1,0}: mean 1.2, median 1, p95 at position 3.8 between 2 and 2 = 2, max 2.
+//   radial {2,2,1,1,0}: mean 1.2, median 1, p95 at position 3.8 between 2 and 2 = 2, max 2;
+//   every box holds the true center: no wrong box, found at once (delay 0);
+//   axis errors 0 and 10 deg on frames 0, 1: rms sqrt(50), 3 ok frames without an axis.
 TEST(EvalCommand, PrintsHandComputedFiguresAsJson) {
   const CommandRun run =
       RunDrogue("eval " + kData + " --results " + kData + "/results.jsonl --json");
@@ -62,6 +66,11 @@ TEST(EvalCommand, PrintsHandComputedFiguresAsJson) {
   EXPECT_NEAR(paper["rms_3d_mm"].get<double>(), std::sqrt(12.5), kTolerance);
   EXPECT_NEAR(paper["rms_z_mm"].get<double>(), std::sqrt(8.0), kTolerance);
   EXPECT_NEAR(paper["sigma_ratio"].get<double>(), std::sqrt(2.5), kTolerance);
+  EXPECT_EQ(paper["wrong_box_frames"], nlohmann::json({0, 1, 2}));
+  EXPECT_EQ(paper["false_ok_frames"], nlohmann::json({9}));
+  EXPECT_EQ(paper["never_acquired"], 1);
+  EXPECT_EQ(paper["loss_delays"], nlohmann::json::parse(R"([{"frame":3,"delay_frames":null}])"));
+  EXPECT_TRUE(paper["rms_axis_deg"].is_null());
 
   const nlohmann::json& box = j["methods"][1];
   EXPECT_EQ(box["method"], "box");
@@ -75,6 +84,10 @@ TEST(EvalCommand, PrintsHandComputedFiguresAsJson) {
   EXPECT_NEAR(box["p95_radial_px"].get<double>(), 2, kTolerance);
   EXPECT_TRUE(box["rms_3d_mm"].is_null());
   EXPECT_TRUE(box["sigma_ratio"].is_null());
+  EXPECT_EQ(box["wrong_box"], 0);
+  EXPECT_EQ(box["max_appearance_delay_frames"], 0);
+  EXPECT_NEAR(box["rms_axis_deg"].get<double>(), std::sqrt(50.0), 1e-6);
+  EXPECT_EQ(box["ok_without_axis"], 3);
 }
 
 TEST(EvalCommand, PrintsAnAlignedTableByDefault) {
@@ -83,6 +96,8 @@ TEST(EvalCommand, PrintsAnAlignedTableByDefault) {
   EXPECT_NE(run.out.find("paper"), std::string::npos);
   EXPECT_NE(run.out.find("1.8257"), std::string::npos) << run.out;  // sqrt(10/3)
   EXPECT_NE(run.out.find("4 malformed"), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find("axis rms (deg)"), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find("7.0711"), std::string::npos) << run.out;  // sqrt(50)
   EXPECT_NE(run.err.find("results.jsonl: line 16: malformed"), std::string::npos) << run.err;
 }
 

@@ -327,13 +327,14 @@ ExperimentResult RunExperiment(const ExperimentOptions& options,
 std::string FormatTable1(const ExperimentResult& result) {
   std::vector<std::vector<std::string>> rows = {
       {"method", "vertical RMS (px)", "horizontal RMS (px)", "radial median (px)", "frames",
-       "lost"}};
+       "lost", "wrong box", "axis RMS (deg)"}};
   for (const MethodMetrics& m : result.report.methods) {
     rows.push_back({m.method, Cell(m.rms_v_px), Cell(m.rms_u_px), Cell(m.median_radial_px),
-                    std::to_string(m.frames), std::to_string(m.lost)});
+                    std::to_string(m.frames), std::to_string(m.lost),
+                    std::to_string(m.wrong_box_frames.size()), Cell(m.rms_axis_deg)});
   }
   rows.push_back({"paper (published)", Cell(kPaperRmsVerticalPx), Cell(kPaperRmsHorizontalPx),
-                  "-", "100", "-"});
+                  "-", "100", "-", "-", "-"});
   return "Table 1: RMS of the center point error (" + std::to_string(result.frames) +
          " frames)\n" + FormatRows(rows);
 }

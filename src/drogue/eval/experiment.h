@@ -92,7 +92,8 @@ std::vector<MethodDisplacement> ErrorByDisplacement(const std::vector<GroundTrut
                                                     const cv::Point2d& rig_axis_mm);
 
 // The table of the paper's Table 1: one row per method (vertical RMS = RMS of the v error,
-// horizontal RMS = RMS of the u error, px; frames; lost), then the paper's published row.
+// horizontal RMS = RMS of the u error, px; frames; lost; wrong box and axis RMS, deg, as in
+// eval/metrics.h), then the paper's published row.
 std::string FormatTable1(const ExperimentResult& result);
 // Radial RMS (px) per displacement bin: one row per bin, one column per method.
 std::string FormatDisplacementTable(const ExperimentResult& result);

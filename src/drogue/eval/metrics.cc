@@ -24,8 +24,73 @@ double Rms(const std::vector<double>& values) {
 
 // The errors of one method's ok frames, gathered before the figures are computed.
 struct Errors {
-  std::vector<double> u_px, v_px, radial_px, distance_mm, z_mm, sigma_px, sigma_radial_px;
+  std::vector<double> u_px, v_px, radial_px, distance_mm, z_mm, sigma_px, sigma_radial_px,
+      axis_deg;
 };
+
+bool BoxContains(const std::optional<cv::Rect2d>& box_px, const cv::Point2d& point_px) {
+  return box_px && point_px.x >= box_px->x && point_px.x <= box_px->x + box_px->width &&
+         point_px.y >= box_px->y && point_px.y <= box_px->y + box_px->height;
+}
+
+double AngleDeg(const cv::Vec3d& a, const cv::Vec3d& b) {
+  return std::atan2(cv::norm(a.cross(b)), a.dot(b)) * 180 / CV_PI;
+}
+
+// Frames from `from` to the first true entry of `good` at or after it; absent if none.
+std::optional<int> Delay(const std::vector<bool>& good, std::size_t from) {
+  const auto hit = std::find(good.begin() + from, good.end(), true);
+  if (hit == good.end()) return std::nullopt;
+  return static_cast<int>(hit - good.begin() - from);
+}
+
+void SummarizeDelays(const std::vector<Reacquisition>& events, std::optional<double>& mean,
+                     std::optional<int>& max, int& never) {
+  std::vector<double> delays;
+  for (const Reacquisition& event : events) {
+    if (event.delay_frames) {
+      delays.push_back(*event.delay_frames);
+      max = std::max(max.value_or(0), *event.delay_frames);
+    } else {
+      ++never;
+    }
+  }
+  if (!delays.empty()) mean = Mean(delays);
+}
+
+// Appearances and losses while visible over the method's sequence (metrics.h).
+void FindReacquisitions(const std::map<int, const GroundTruthRow*>& truth_by_frame,
+                        const std::map<int, const FrameResult*>& result_by_frame,
+                        MethodMetrics& m) {
+  std::set<int> sequence;
+  for (const auto& [frame, row] : truth_by_frame) sequence.insert(frame);
+  for (const auto& [frame, result] : result_by_frame) sequence.insert(frame);
+  std::vector<std::vector<int>> runs;  // the visible runs
+  bool in_run = false;
+  for (const int frame : sequence) {
+    const bool visible = truth_by_frame.contains(frame);
+    if (visible && !in_run) runs.emplace_back();
+    if (visible) runs.back().push_back(frame);
+    in_run = visible;
+  }
+  for (const std::vector<int>& run : runs) {
+    std::vector<bool> ok, found;
+    for (const int frame : run) {
+      const auto result = result_by_frame.find(frame);
+      ok.push_back(result != result_by_frame.end() && result->second->ok);
+      found.push_back(ok.back() && BoxContains(result->second->box_px,
+                                               truth_by_frame.at(frame)->center_px));
+    }
+    m.appearances.push_back({run.front(), Delay(found, 0)});
+    for (std::size_t i = 1; i < run.size(); ++i) {
+      if (ok[i - 1] && !ok[i]) m.losses_while_visible.push_back({run[i], Delay(ok, i)});
+    }
+  }
+  SummarizeDelays(m.appearances, m.mean_appearance_delay_frames, m.max_appearance_delay_frames,
+                  m.never_acquired);
+  SummarizeDelays(m.losses_while_visible, m.mean_loss_delay_frames, m.max_loss_delay_frames,
+                  m.never_reacquired);
+}
 
 void Summarize(const Errors& e, MethodMetrics& m) {
   if (!e.u_px.empty()) {
@@ -48,6 +113,12 @@ void Summarize(const Errors& e, MethodMetrics& m) {
     // sigma_radial_px holds r / sqrt(2): its RMS is the per-axis RMS error.
     m.sigma_ratio = Rms(e.sigma_radial_px) / Rms(e.sigma_px);
   }
+  m.frames_with_axis = static_cast<int>(e.axis_deg.size());
+  if (!e.axis_deg.empty()) {
+    m.rms_axis_deg = Rms(e.axis_deg);
+    m.median_axis_deg = Percentile(e.axis_deg, 50);
+    m.max_axis_deg = *std::max_element(e.axis_deg.begin(), e.axis_deg.end());
+  }
 }
 
 std::string Fixed(const std::optional<double>& value) {
@@ -57,8 +128,21 @@ std::string Fixed(const std::optional<double>& value) {
   return text;
 }
 
-nlohmann::json OrNull(const std::optional<double>& value) {
+std::string Whole(const std::optional<int>& value) {
+  return value ? std::to_string(*value) : "-";
+}
+
+template <typename T>
+nlohmann::json OrNull(const std::optional<T>& value) {
   return value ? nlohmann::json(*value) : nlohmann::json(nullptr);
+}
+
+nlohmann::json EventsJson(const std::vector<Reacquisition>& events) {
+  nlohmann::json j = nlohmann::json::array();
+  for (const Reacquisition& event : events) {
+    j.push_back({{"frame", event.frame}, {"delay_frames", OrNull(event.delay_frames)}});
+  }
+  return j;
 }
 
 }  // namespace
@@ -76,23 +160,24 @@ EvalReport Evaluate(const std::vector<GroundTruthRow>& ground_truth,
   report.malformed = read_report.malformed;
 
   std::map<std::string, std::size_t> index_of_method;
-  std::vector<std::set<int>> seen;
+  std::vector<std::map<int, const FrameResult*>> result_by_frame;  // the first result of each
   std::vector<Errors> errors;
   for (const FrameResult& r : results) {
     const auto [it, added] = index_of_method.emplace(r.method, report.methods.size());
     if (added) {
       report.methods.emplace_back().method = r.method;
-      seen.emplace_back();
+      result_by_frame.emplace_back();
       errors.emplace_back();
     }
     MethodMetrics& m = report.methods[it->second];
-    if (!seen[it->second].insert(r.frame).second) {
+    if (!result_by_frame[it->second].emplace(r.frame, &r).second) {
       m.duplicate_frames.push_back(r.frame);
       continue;
     }
     const auto truth = truth_by_frame.find(r.frame);
     if (truth == truth_by_frame.end()) {
       m.without_ground_truth_frames.push_back(r.frame);
+      if (r.ok) m.false_ok_frames.push_back(r.frame);
       continue;
     }
     ++m.frames;
@@ -102,6 +187,7 @@ EvalReport Evaluate(const std::vector<GroundTruthRow>& ground_truth,
     }
     ++m.ok;
     const GroundTruthRow& gt = *truth->second;
+    if (!BoxContains(r.box_px, gt.center_px)) m.wrong_box_frames.push_back(r.frame);
     Errors& e = errors[it->second];
     const cv::Point2d d = *r.center_px - gt.center_px;
     const double radial = std::hypot(d.x, d.y);
@@ -117,13 +203,19 @@ EvalReport Evaluate(const std::vector<GroundTruthRow>& ground_truth,
       e.sigma_px.push_back(*r.sigma_px);
       e.sigma_radial_px.push_back(radial / std::sqrt(2.0));
     }
+    if (r.axis_in_left) {
+      e.axis_deg.push_back(AngleDeg(*r.axis_in_left, gt.axis_in_left));
+    } else {
+      ++m.ok_without_axis;
+    }
   }
   for (std::size_t i = 0; i < report.methods.size(); ++i) {
     MethodMetrics& m = report.methods[i];
     for (const auto& [frame, row] : truth_by_frame) {
-      if (!seen[i].contains(frame)) m.missing_frames.push_back(frame);
+      if (!result_by_frame[i].contains(frame)) m.missing_frames.push_back(frame);
     }
     Summarize(errors[i], m);
+    FindReacquisitions(truth_by_frame, result_by_frame[i], m);
   }
   return report;
 }
@@ -137,6 +229,7 @@ std::string FormatTable(const EvalReport& report) {
     for (const MethodMetrics& m : report.methods) row.second.push_back(cell(m));
     rows.push_back(row);
   };
+  const auto separate = [&] { rows.emplace_back(); };
   add("", [](const MethodMetrics& m) { return m.method; });
   add("frames", [&](const MethodMetrics& m) { return count(m.frames); });
   add("ok", [&](const MethodMetrics& m) { return count(m.ok); });
@@ -145,6 +238,7 @@ std::string FormatTable(const EvalReport& report) {
   add("no ground truth",
       [&](const MethodMetrics& m) { return count(m.without_ground_truth_frames.size()); });
   add("duplicates", [&](const MethodMetrics& m) { return count(m.duplicate_frames.size()); });
+  separate();
   add("rms u (px)", [](const MethodMetrics& m) { return Fixed(m.rms_u_px); });
   add("rms v (px)", [](const MethodMetrics& m) { return Fixed(m.rms_v_px); });
   add("bias u (px)", [](const MethodMetrics& m) { return Fixed(m.mean_u_px); });
@@ -153,11 +247,34 @@ std::string FormatTable(const EvalReport& report) {
   add("radial median (px)", [](const MethodMetrics& m) { return Fixed(m.median_radial_px); });
   add("radial p95 (px)", [](const MethodMetrics& m) { return Fixed(m.p95_radial_px); });
   add("radial max (px)", [](const MethodMetrics& m) { return Fixed(m.max_radial_px); });
+  separate();
   add("frames with mm", [&](const MethodMetrics& m) { return count(m.frames_with_mm); });
   add("rms 3d (mm)", [](const MethodMetrics& m) { return Fixed(m.rms_3d_mm); });
   add("rms z (mm)", [](const MethodMetrics& m) { return Fixed(m.rms_z_mm); });
   add("frames with sigma", [&](const MethodMetrics& m) { return count(m.frames_with_sigma); });
   add("sigma ratio", [](const MethodMetrics& m) { return Fixed(m.sigma_ratio); });
+  separate();
+  add("frames with axis", [&](const MethodMetrics& m) { return count(m.frames_with_axis); });
+  add("ok without axis", [&](const MethodMetrics& m) { return count(m.ok_without_axis); });
+  add("axis rms (deg)", [](const MethodMetrics& m) { return Fixed(m.rms_axis_deg); });
+  add("axis median (deg)", [](const MethodMetrics& m) { return Fixed(m.median_axis_deg); });
+  add("axis max (deg)", [](const MethodMetrics& m) { return Fixed(m.max_axis_deg); });
+  separate();
+  add("wrong box", [&](const MethodMetrics& m) { return count(m.wrong_box_frames.size()); });
+  add("false ok", [&](const MethodMetrics& m) { return count(m.false_ok_frames.size()); });
+  add("appearances", [&](const MethodMetrics& m) { return count(m.appearances.size()); });
+  add("acquire delay mean (frames)",
+      [](const MethodMetrics& m) { return Fixed(m.mean_appearance_delay_frames); });
+  add("acquire delay max (frames)",
+      [](const MethodMetrics& m) { return Whole(m.max_appearance_delay_frames); });
+  add("never acquired", [&](const MethodMetrics& m) { return count(m.never_acquired); });
+  add("losses while visible",
+      [&](const MethodMetrics& m) { return count(m.losses_while_visible.size()); });
+  add("reacquire delay mean (frames)",
+      [](const MethodMetrics& m) { return Fixed(m.mean_loss_delay_frames); });
+  add("reacquire delay max (frames)",
+      [](const MethodMetrics& m) { return Whole(m.max_loss_delay_frames); });
+  add("never reacquired", [&](const MethodMetrics& m) { return count(m.never_reacquired); });
 
   std::size_t label_width = 0, cell_width = 8;
   for (const auto& [label, cells] : rows) {
@@ -168,6 +285,10 @@ std::string FormatTable(const EvalReport& report) {
                      " frames; results: " + count(report.result_lines) + " lines, " +
                      count(report.malformed.size()) + " malformed\n";
   for (const auto& [label, cells] : rows) {
+    if (label.empty() && cells.empty()) {
+      text += "\n";
+      continue;
+    }
     std::string line = label + std::string(label_width - label.size(), ' ');
     for (const std::string& cell : cells) {
       line += "  " + std::string(cell_width - cell.size(), ' ') + cell;
@@ -211,6 +332,25 @@ nlohmann::json ToJson(const EvalReport& report) {
         {"rms_z_mm", OrNull(m.rms_z_mm)},
         {"frames_with_sigma", m.frames_with_sigma},
         {"sigma_ratio", OrNull(m.sigma_ratio)},
+        {"frames_with_axis", m.frames_with_axis},
+        {"ok_without_axis", m.ok_without_axis},
+        {"rms_axis_deg", OrNull(m.rms_axis_deg)},
+        {"median_axis_deg", OrNull(m.median_axis_deg)},
+        {"max_axis_deg", OrNull(m.max_axis_deg)},
+        {"wrong_box", m.wrong_box_frames.size()},
+        {"wrong_box_frames", m.wrong_box_frames},
+        {"false_ok", m.false_ok_frames.size()},
+        {"false_ok_frames", m.false_ok_frames},
+        {"appearances", m.appearances.size()},
+        {"appearance_delays", EventsJson(m.appearances)},
+        {"mean_appearance_delay_frames", OrNull(m.mean_appearance_delay_frames)},
+        {"max_appearance_delay_frames", OrNull(m.max_appearance_delay_frames)},
+        {"never_acquired", m.never_acquired},
+        {"losses_while_visible", m.losses_while_visible.size()},
+        {"loss_delays", EventsJson(m.losses_while_visible)},
+        {"mean_loss_delay_frames", OrNull(m.mean_loss_delay_frames)},
+        {"max_loss_delay_frames", OrNull(m.max_loss_delay_frames)},
+        {"never_reacquired", m.never_reacquired},
     });
   }
   return j;

@@ -19,6 +19,26 @@
 // (dataset/results.h), so over the ok frames that carry sigma_px,
 //   sigma_ratio = sqrt(mean((e_u² + e_v²) / 2)) / sqrt(mean(sigma_px²));
 // 1 is calibrated, > 1 overconfident, < 1 underconfident.
+//
+// Axis error of an ok frame carrying axis_in_left: the angle (deg) between it and the
+// ground-truth axis, atan2(|a x a_gt|, a . a_gt) (both point from the rim plane into the
+// drogue). ok_without_axis counts the matched ok frames that report no axis.
+//
+// Stage 1 (issues 4 and 6). A matched frame is found when its result is ok and its box_px
+// contains the ground-truth center_px (closed box: x <= u <= x + w, y <= v <= y + h).
+//   - wrong_box_frames: the matched ok frames that are not found (no box, or the box misses).
+//   - false_ok_frames: ok results whose frame has no ground truth (a center reported while
+//     the drogue's center is out of view); they are in without_ground_truth_frames too.
+// A method's sequence is the union of the ground-truth frames and its result frames, sorted
+// (the runner writes a line for every frame; a frame in neither file is not in it). A visible
+// run is a maximal stretch of consecutive ground-truth frames of the sequence. Delays count
+// frames of the sequence.
+//   - An appearance is the first frame of a run. Its delay: frames from it to the run's first
+//     found frame (0: found at once); none in the run: never acquired.
+//   - A loss while visible is a frame of a run whose result is not ok (lost or missing) while
+//     the previous frame's is ok. Its delay: frames from it to the run's next ok frame (1: one
+//     frame lost); none in the run: never reacquired.
+// Mean and max delay are over the events that have a delay; absent when none has.
 #pragma once
 
 #include <optional>
@@ -31,6 +51,12 @@
 #include "drogue/dataset/results.h"
 
 namespace drogue {
+
+// A stage-1 event (appearance or loss while visible) and its delay, as defined above.
+struct Reacquisition {
+  int frame = 0;
+  std::optional<int> delay_frames;  // absent: not found again within the visible run
+};
 
 struct MethodMetrics {
   std::string method;
@@ -50,6 +76,21 @@ struct MethodMetrics {
   // Over the ok frames carrying sigma_px; absent when there are none or all sigmas are 0.
   int frames_with_sigma = 0;
   std::optional<double> sigma_ratio;
+  // Axis error over the ok frames carrying an axis; absent when there are none.
+  int frames_with_axis = 0;
+  int ok_without_axis = 0;  // matched ok frames without an axis
+  std::optional<double> rms_axis_deg, median_axis_deg, max_axis_deg;
+  // Stage 1.
+  std::vector<int> wrong_box_frames;  // matched ok frames whose box is absent or misses
+  std::vector<int> false_ok_frames;   // ok results without ground truth
+  std::vector<Reacquisition> appearances;           // in frame order
+  std::optional<double> mean_appearance_delay_frames;
+  std::optional<int> max_appearance_delay_frames;
+  int never_acquired = 0;                           // appearances without a delay
+  std::vector<Reacquisition> losses_while_visible;  // in frame order
+  std::optional<double> mean_loss_delay_frames;
+  std::optional<int> max_loss_delay_frames;
+  int never_reacquired = 0;                         // losses without a delay
 };
 
 struct EvalReport {
@@ -65,7 +106,8 @@ EvalReport Evaluate(const std::vector<GroundTruthRow>& ground_truth,
                     const std::vector<FrameResult>& results, const ReadReport& read_report);
 
 // A human-readable table: a line of totals (ground-truth frames, result lines, malformed
-// lines), then one column per method and one row per figure ("-" where absent). The malformed
+// lines), then one column per method and one row per figure ("-" where absent), in groups
+// (counts; pixel errors; mm and sigma; axis; stage 1) parted by blank lines. The malformed
 // lines themselves are in the JSON (and the CLI lists them on stderr).
 std::string FormatTable(const EvalReport& report);
 

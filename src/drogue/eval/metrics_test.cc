@@ -1,5 +1,6 @@
 #include "drogue/eval/metrics.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <gtest/gtest.h>
@@ -132,7 +133,114 @@ TEST(Evaluate, AllLostOrNoResultsLeavesFiguresAbsentWithoutThrowing) {
   EXPECT_EQ(lost.methods[0].lost, 2);
   EXPECT_FALSE(lost.methods[0].rms_u_px || lost.methods[0].median_radial_px);
   EXPECT_TRUE(ToJson(lost)["methods"][0]["rms_u_px"].is_null());
+  EXPECT_EQ(lost.methods[0].never_acquired, 1);
+  EXPECT_TRUE(lost.methods[0].wrong_box_frames.empty() && lost.methods[0].false_ok_frames.empty());
+  const std::string json = ToJson(lost).dump();
+  EXPECT_EQ(json.find("NaN"), std::string::npos) << json;
+  EXPECT_EQ(FormatTable(lost).find("nan"), std::string::npos);
   EXPECT_TRUE(Evaluate(truth, {}, ReadReport{}).methods.empty());
+}
+
+// A box of side 40 px centred `offset` px right of the ground-truth center.
+cv::Rect2d BoxAround(const GroundTruthRow& truth, double offset) {
+  return {truth.center_px.x + offset - 20, truth.center_px.y - 20, 40, 40};
+}
+
+// Frames 0-11, ground truth on 0-2 and 5-11 (3-4: the drogue's center out of view):
+//   0 ok (axis 0 deg), 1 ok (axis 10 deg), 2 lost, 3 ok, 4 lost, 5 lost, 6 lost,
+//   7 ok (center on the box's right edge), 8 ok (box misses), 9 ok, 10 lost, 11 ok (no box).
+// appearances: 0 found at once (delay 0), 5 found at 7 (delay 2): mean 1, max 2;
+// losses while visible: 2 (the run ends: never reacquired), 10 (ok again at 11: delay 1);
+//   5-6 are lost from the run's start, not a loss;
+// wrong box: 8 (misses), 11 (none); false ok: 3;
+// axis over frames 0, 1: rms sqrt((0 + 100)/2) = sqrt(50), median 5, max 10;
+//   ok without axis: 7, 8, 9, 11.
+EvalReport SequenceWithAGap() {
+  std::vector<GroundTruthRow> truth;
+  for (const int frame : {0, 1, 2, 5, 6, 7, 8, 9, 10, 11}) {
+    truth.push_back(Truth(frame, 100 + 10 * frame, 200));
+  }
+  const auto at = [&](int frame) {
+    return *std::find_if(truth.begin(), truth.end(),
+                         [&](const GroundTruthRow& row) { return row.frame == frame; });
+  };
+  const auto ok = [&](int frame, double box_offset) {
+    FrameResult r = Ok("m", at(frame), 0.5, 0);
+    r.box_px = BoxAround(at(frame), box_offset);
+    return r;
+  };
+  std::vector<FrameResult> results = {ok(0, 0), ok(1, 0), Lost("m", 2)};
+  results[0].axis_in_left = cv::Vec3d(0, 0, 1);
+  const double ten_deg = 10 * CV_PI / 180;
+  results[1].axis_in_left = cv::Vec3d(std::sin(ten_deg), 0, std::cos(ten_deg));
+  FrameResult out_of_view = Ok("m", Truth(3, 130, 200), 0, 0);
+  out_of_view.box_px = cv::Rect2d(110, 180, 40, 40);
+  results.push_back(out_of_view);
+  for (const int frame : {4, 5, 6}) results.push_back(Lost("m", frame));
+  results.push_back(ok(7, -20));  // the center on the right edge: inside (closed box)
+  results.push_back(ok(8, 21));   // the center 1 px left of the box
+  results.push_back(ok(9, 0));
+  results.push_back(Lost("m", 10));
+  results.push_back(Ok("m", at(11), 0, 0));  // no box
+  return Evaluate(truth, results, ReadReport{});
+}
+
+TEST(Evaluate, MeasuresStageOneAndReacquisitionOverASequenceWithAGap) {
+  const EvalReport report = SequenceWithAGap();
+  ASSERT_EQ(report.methods.size(), 1u);
+  const MethodMetrics& m = report.methods[0];
+  EXPECT_EQ(m.frames, 10);
+  EXPECT_EQ(m.ok, 6);
+  EXPECT_EQ(m.lost, 4);
+  EXPECT_EQ(m.without_ground_truth_frames, (std::vector<int>{3, 4}));
+  EXPECT_EQ(m.false_ok_frames, (std::vector<int>{3}));
+  EXPECT_EQ(m.wrong_box_frames, (std::vector<int>{8, 11}));
+  ASSERT_EQ(m.appearances.size(), 2u);
+  EXPECT_EQ(m.appearances[0].frame, 0);
+  EXPECT_EQ(m.appearances[0].delay_frames, 0);
+  EXPECT_EQ(m.appearances[1].frame, 5);
+  EXPECT_EQ(m.appearances[1].delay_frames, 2);
+  EXPECT_NEAR(*m.mean_appearance_delay_frames, 1, kTolerance);
+  EXPECT_EQ(m.max_appearance_delay_frames, 2);
+  EXPECT_EQ(m.never_acquired, 0);
+  ASSERT_EQ(m.losses_while_visible.size(), 2u);
+  EXPECT_EQ(m.losses_while_visible[0].frame, 2);
+  EXPECT_FALSE(m.losses_while_visible[0].delay_frames);
+  EXPECT_EQ(m.losses_while_visible[1].frame, 10);
+  EXPECT_EQ(m.losses_while_visible[1].delay_frames, 1);
+  EXPECT_NEAR(*m.mean_loss_delay_frames, 1, kTolerance);
+  EXPECT_EQ(m.max_loss_delay_frames, 1);
+  EXPECT_EQ(m.never_reacquired, 1);
+  EXPECT_EQ(m.frames_with_axis, 2);
+  EXPECT_EQ(m.ok_without_axis, 4);
+  EXPECT_NEAR(*m.rms_axis_deg, std::sqrt(50.0), kTolerance);
+  EXPECT_NEAR(*m.median_axis_deg, 5, kTolerance);
+  EXPECT_NEAR(*m.max_axis_deg, 10, kTolerance);
+  EXPECT_NEAR(*m.rms_u_px, std::sqrt(0.25 * 5 / 6), kTolerance);  // unchanged by the above
+}
+
+TEST(Evaluate, NeverFoundDrogueHasAnAppearanceWithoutDelayAndNoAxisFigures) {
+  const std::vector<GroundTruthRow> truth = {Truth(0, 10, 10), Truth(1, 20, 10)};
+  FrameResult no_box = Ok("m", truth[1], 0, 0);
+  const EvalReport report = Evaluate(truth, {Lost("m", 0), no_box}, ReadReport{});
+  const MethodMetrics& m = report.methods[0];
+  ASSERT_EQ(m.appearances.size(), 1u);
+  EXPECT_FALSE(m.appearances[0].delay_frames);  // ok at 1, but without a box: not found
+  EXPECT_EQ(m.never_acquired, 1);
+  EXPECT_FALSE(m.mean_appearance_delay_frames || m.max_appearance_delay_frames);
+  EXPECT_TRUE(m.losses_while_visible.empty());
+  EXPECT_FALSE(m.mean_loss_delay_frames || m.max_loss_delay_frames);
+  EXPECT_EQ(m.wrong_box_frames, (std::vector<int>{1}));
+  EXPECT_EQ(m.frames_with_axis, 0);
+  EXPECT_EQ(m.ok_without_axis, 1);
+  EXPECT_FALSE(m.rms_axis_deg || m.median_axis_deg || m.max_axis_deg);
+  const nlohmann::json j = ToJson(report)["methods"][0];
+  for (const char* key : {"rms_axis_deg", "mean_appearance_delay_frames",
+                          "max_appearance_delay_frames", "mean_loss_delay_frames"}) {
+    EXPECT_TRUE(j[key].is_null()) << key;
+  }
+  EXPECT_TRUE(j["appearance_delays"][0]["delay_frames"].is_null());
+  EXPECT_EQ(j["never_acquired"], 1);
 }
 
 TEST(Evaluate, RejectsGroundTruthWithARepeatedFrame) {
@@ -150,6 +258,23 @@ TEST(EvalReportOutput, JsonAndTableCarryTheFiguresAndTheMalformedLines) {
   EXPECT_NE(table.find("rms u (px)"), std::string::npos);
   EXPECT_NE(table.find("1.8257"), std::string::npos);  // sqrt(10/3) = 1.82574...
   EXPECT_NE(table.find("1 malformed"), std::string::npos);
+}
+
+TEST(EvalReportOutput, JsonAndTableCarryTheStageOneAndAxisFigures) {
+  const EvalReport report = SequenceWithAGap();
+  const nlohmann::json j = ToJson(report)["methods"][0];
+  EXPECT_EQ(j["wrong_box_frames"], nlohmann::json({8, 11}));
+  EXPECT_EQ(j["false_ok_frames"], nlohmann::json({3}));
+  EXPECT_EQ(j["appearances"], 2);
+  EXPECT_EQ(j["appearance_delays"][1], nlohmann::json({{"frame", 5}, {"delay_frames", 2}}));
+  EXPECT_EQ(j["max_appearance_delay_frames"], 2);
+  EXPECT_TRUE(j["loss_delays"][0]["delay_frames"].is_null());
+  EXPECT_EQ(j["never_reacquired"], 1);
+  EXPECT_NEAR(j["rms_axis_deg"].get<double>(), std::sqrt(50.0), kTolerance);
+  const std::string table = FormatTable(report);
+  EXPECT_NE(table.find("7.0711"), std::string::npos) << table;  // sqrt(50) = 7.07106...
+  EXPECT_NE(table.find("wrong box"), std::string::npos) << table;
+  EXPECT_NE(table.find("\n\n"), std::string::npos) << table;  // groups parted by blank lines
 }
 
 }  // namespace

@@ -56,7 +56,12 @@ void AddEvalCommand(CLI::App& app) {
       "DIR/groundtruth.csv by frame and prints, per method in the file: frames, lost, RMS of "
       "the u and v pixel error, bias, mean/median/95th-percentile/max radial error (px); where "
       "results carry center_mm, the RMS 3D and Z (optical-axis) error (mm); where they carry "
-      "sigma_px, RMS(per-axis error)/RMS(sigma_px) (1 = calibrated confidence). Lost frames "
+      "sigma_px, RMS(per-axis error)/RMS(sigma_px) (1 = calibrated confidence); where they "
+      "carry an axis, the RMS/median/max angle to the true axis (deg). Stage 1: ok frames whose "
+      "box does not contain the true center (wrong box), ok results on frames without ground "
+      "truth (false ok), appearances of the drogue and the frames until it is found in its box "
+      "(never acquired), losses while visible and the frames until ok again (never "
+      "reacquired); definitions in eval/metrics.h. Lost frames "
       "count as lost, not in the errors. Results without ground truth, ground-truth frames "
       "without results, duplicates and malformed lines are counted and reported (details on "
       "stderr and in --json). Prints an aligned table, or with --json one JSON object.");
