@@ -7,6 +7,7 @@
 #include <limits>
 #include <memory>
 #include <mutex>
+#include <optional>
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -111,31 +112,51 @@ struct CameraScene {
   cv::Matx33d drogue_from_left;
   cv::Vec3d center_in_drogue_mm;
   cv::Vec3d light_in_drogue;           // unit, towards the light
+  cv::Vec3d light_in_left;             // unit, towards the light
   double ambient = 0, directional = 0;
+  const ProbeOptions* probe = nullptr; // null: no probe
   const Background* background = nullptr;
 };
 
-// Radiance (gray levels) along the ray through normalized coordinates (x, y).
+// Lambertian radiance of a surface of `albedo` whose normal makes cos = `cosine` with the
+// direction to the light, gray levels.
+float Shade(const CameraScene& scene, double albedo, double cosine) {
+  return static_cast<float>(255 * albedo * (scene.ambient + scene.directional * std::max(0.0, cosine)));
+}
+
+// Radiance (gray levels) along the ray through normalized coordinates (x, y): the nearest of
+// the probe, the drogue (if `test_drogue`) and the background.
 float Trace(const CameraScene& scene, double x, double y, bool test_drogue) {
   const cv::Vec3d d_left = scene.left_from_camera * cv::Vec3d(x, y, 1);
+  const double length = cv::norm(d_left);
+  const cv::Vec3d unit = d_left / length;
   const double t_background =
       d_left[2] > 0 ? (scene.background->distance_mm - scene.center_in_left_mm[2]) / d_left[2]
                     : std::numeric_limits<double>::infinity();
-  if (test_drogue && scene.model != nullptr) {
-    const double length = cv::norm(d_left);
-    const DrogueHit hit = IntersectDrogue(*scene.model, scene.center_in_drogue_mm,
-                                          scene.drogue_from_left * (d_left / length));
-    if (hit.surface != DrogueSurface::kNone && hit.distance_mm < t_background * length) {
-      const double lambert = std::max(0.0, hit.normal_in_drogue.dot(scene.light_in_drogue));
-      return static_cast<float>(255 * hit.albedo * (scene.ambient + scene.directional * lambert));
+  double nearest_mm = t_background * length;
+  std::optional<float> radiance;
+  if (scene.probe != nullptr) {
+    const ProbeHit hit = IntersectProbe(*scene.probe, scene.center_in_left_mm, unit);
+    if (hit.hit && hit.distance_mm < nearest_mm) {
+      nearest_mm = hit.distance_mm;
+      radiance = Shade(scene, scene.probe->albedo, hit.normal_in_left.dot(scene.light_in_left));
     }
   }
+  if (test_drogue && scene.model != nullptr) {
+    const DrogueHit hit = IntersectDrogue(*scene.model, scene.center_in_drogue_mm,
+                                          scene.drogue_from_left * unit);
+    if (hit.surface != DrogueSurface::kNone && hit.distance_mm < nearest_mm) {
+      return Shade(scene, hit.albedo, hit.normal_in_drogue.dot(scene.light_in_drogue));
+    }
+  }
+  if (radiance) return *radiance;
   if (!std::isfinite(t_background) || t_background < 0) return 0;
   const cv::Vec3d p = scene.center_in_left_mm + t_background * d_left;
   return SampleBackground(*scene.background, p[0], p[1]);
 }
 
-// Renders one camera. Pixels inside `box` test the drogue, with up to supersampling^2 rays.
+// Renders one camera. Pixels inside `box` test the drogue, with up to supersampling^2 rays;
+// every pixel tests the probe.
 cv::Mat RenderCamera(const CameraScene& scene, const PixelRays& rays, cv::Rect box,
                      int supersampling) {
   const cv::Size size = rays.size;
@@ -327,11 +348,13 @@ DrogueBoxes ProjectDrogueBoxes(const StereoRig& rig, const DrogueModel& model,
 
 StereoFrame RenderStereo(const RenderOptions& options, const StereoRig& rig,
                          const DrogueModel& model, const std::optional<DroguePose>& pose,
-                         const Background& background, const Lighting& lighting) {
+                         const Background& background, const Lighting& lighting,
+                         const ProbeOptions& probe) {
   options.Check();
   rig.Check();
   model.Check();
   lighting.Check();
+  probe.Check();
   CheckInput(!background.texture.empty() && background.texture.type() == CV_32FC1,
              "render: background texture must be a non-empty CV_32FC1 image");
 
@@ -341,6 +364,10 @@ StereoFrame RenderStereo(const RenderOptions& options, const StereoRig& rig,
   left.center_in_left_mm = {0, 0, 0};
   left.left_from_camera = cv::Matx33d::eye();
   left.background = &background;
+  left.light_in_left = cv::normalize(lighting.direction_to_light_in_left);
+  left.ambient = lighting.ambient;
+  left.directional = lighting.directional;
+  if (probe.enabled) left.probe = &probe;
   right = left;
   right.center_in_left_mm = rig.RightCenterInLeftMm();
   right.left_from_camera = rig.R.t();
@@ -360,22 +387,23 @@ StereoFrame RenderStereo(const RenderOptions& options, const StereoRig& rig,
     box_right = TestBox(boxes.right_px, in_front_right, options.box_margin_px, rig.image_size);
 
     const cv::Matx33d drogue_from_left = pose->rotation_left_from_drogue.t();
-    const cv::Vec3d light = cv::normalize(lighting.direction_to_light_in_left);
     for (CameraScene* scene : {&left, &right}) {
       scene->model = &model;
       scene->drogue_from_left = drogue_from_left;
       scene->center_in_drogue_mm =
           drogue_from_left * (scene->center_in_left_mm - pose->rim_center_in_left_mm);
-      scene->light_in_drogue = drogue_from_left * light;
-      scene->ambient = lighting.ambient;
-      scene->directional = lighting.directional;
+      scene->light_in_drogue = drogue_from_left * scene->light_in_left;
     }
 
     GroundTruthRow truth;
     truth.center_in_left_mm = CouplingCenterInLeftMm(model, *pose);
     truth.center_px = ProjectToLeft(rig, {truth.center_in_left_mm})[0];
     truth.axis_in_left = AxisInLeft(*pose);
-    frame.ground_truth = truth;
+    const cv::Point2d& c = truth.center_px;
+    if (truth.center_in_left_mm.z > kMinDepthMm && c.x >= 0 && c.y >= 0 &&
+        c.x <= rig.image_size.width - 1 && c.y <= rig.image_size.height - 1) {
+      frame.ground_truth = truth;
+    }
   }
   frame.left_radiance = RenderCamera(left, *CachedPixelRays(rig.image_size, rig.K1, rig.D1),
                                      box_left, in_front_left ? options.supersampling : 1);

@@ -3,13 +3,16 @@
 // Per camera and pixel, the ray is the inverse of the lens model (UndistortPixel, the
 // iteration of cv::undistortPoints run to convergence; cached per camera), so the images
 // agree with cv::projectPoints, which gives the ground truth, to ~1e-9 px. The ray is intersected analytically, in double precision, with
-// the drogue (drogue_model.h) and the background plane; the nearest hit gives the radiance:
-// Lambertian shading of the drogue's albedo under a directional light plus ambient (the same
-// for both cameras, so left and right agree), or the background photo. Inside the drogue's
-// bounding box (+ margin) each pixel is the mean of supersampling^2 rays on a regular
-// subpixel grid (anti-aliasing), each through its own undistorted subpixel position; where
-// the grid's four corner rays agree within 2 gray levels (no edge in the pixel), their mean
-// stands for the grid.
+// the drogue (drogue_model.h), the optional refueling probe (probe.h) and the background
+// plane; the nearest hit gives the radiance: Lambertian shading of the drogue's or the
+// probe's albedo under a directional light plus ambient (the same for both cameras, so left
+// and right agree), or the background photo. Inside the drogue's bounding box (+ margin,
+// clipped to the image) each pixel is the mean of supersampling^2 rays on a regular subpixel
+// grid (anti-aliasing, also of the probe's edges over the drogue), each through its own
+// undistorted subpixel position; where the grid's four corner rays agree within 2 gray
+// levels (no edge in the pixel), their mean stands for the grid. Outside that box a pixel is
+// one ray (the probe's edges there are not anti-aliased). The drogue may lie partly or
+// wholly outside the images.
 //
 // Background: a plane perpendicular to the left optical axis at distance_mm, textured with
 // a photograph mapped in mm (so both cameras see the same plane), mirrored-tiled to cover
@@ -27,6 +30,7 @@
 #include "drogue/camera/stereo_rig.h"
 #include "drogue/dataset/groundtruth.h"
 #include "drogue/sim/drogue_model.h"
+#include "drogue/sim/probe.h"
 
 namespace drogue {
 
@@ -81,7 +85,11 @@ struct RenderOptions {
 struct StereoFrame {
   cv::Mat left, right;               // CV_8UC1, rig.image_size (noise-free: rounded radiance)
   cv::Mat left_radiance, right_radiance;  // CV_32FC1 noise-free radiance, gray levels
-  // The ground truth (frame = 0: the caller numbers it); none without a drogue.
+  // The ground truth (frame = 0: the caller numbers it). Present only when the coupling
+  // center (the ground-truth point) lies in front of the left camera (z > 1 mm) and projects
+  // inside the left image (0 <= u <= w-1, 0 <= v <= h-1); none without a drogue. So a frame
+  // whose center is out of view (drogue partly or wholly outside) has none, and any estimate
+  // there is a false report. The probe does not change it: an occluded center is still there.
   std::optional<GroundTruthRow> ground_truth;
   cv::Rect2d box_left_px;            // box of the projected outline, raw left image; empty
   cv::Rect2d box_right_px;           // without a drogue; same in the raw right image
@@ -89,14 +97,16 @@ struct StereoFrame {
   std::string message;               // notes: the background texture used (or its fallback)
 };
 
-// Renders the stereo pair of the drogue at `pose` (no drogue if nullopt) in front of
-// `background` under `lighting`, and computes the ground truth: center_px = the coupling
-// center through ProjectToLeft (cv::projectPoints with K1, D1), center_in_left_mm,
-// axis_in_left. Images are noise-free; ApplySensor (sensor.h) makes camera images of the
-// radiance. Per-pixel rays are cached for the last rig used (thread-safe).
+// Renders the stereo pair of the drogue at `pose` (no drogue if nullopt) and the `probe`
+// (if enabled; both cameras see it, placed in the left frame) in front of `background` under
+// `lighting`, and computes the ground truth (rule above): center_px = the coupling center
+// through ProjectToLeft (cv::projectPoints with K1, D1), center_in_left_mm, axis_in_left.
+// Images are noise-free; ApplySensor (sensor.h) makes camera images of the radiance.
+// Per-pixel rays are cached for the last rig used (thread-safe).
 StereoFrame RenderStereo(const RenderOptions& options, const StereoRig& rig,
                          const DrogueModel& model, const std::optional<DroguePose>& pose,
-                         const Background& background, const Lighting& lighting = {});
+                         const Background& background, const Lighting& lighting = {},
+                         const ProbeOptions& probe = {});
 
 // The normalized coordinates (x, y, with z = 1) of the ray through the raw pixel position
 // `pixel_px`: the inverse of cv::projectPoints with K, D (the fixed-point iteration of

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include <gtest/gtest.h>
 #include <opencv2/calib3d.hpp>
@@ -224,9 +225,108 @@ TEST(RenderStereo, DrogueBehindTheCameraRendersWithoutCrashing) {
   const StereoFrame frame = RenderStereo(RenderOptions{}, rig, DrogueModel{}, FacingPose({0, 0, -50}),
                                          PlainBackground());
   EXPECT_FALSE(frame.inside_images);
+  // The coupling center is 70 mm in front of the camera, on its axis: it has ground truth;
+  // 300 mm further back it has none.
+  EXPECT_TRUE(frame.ground_truth.has_value());
+  EXPECT_FALSE(RenderStereo(RenderOptions{}, rig, DrogueModel{}, FacingPose({0, 0, -350}),
+                            PlainBackground()).ground_truth.has_value());
   EXPECT_EQ(frame.left.size(), rig.image_size);
   EXPECT_FALSE(ProjectDrogueBoxes(rig, DrogueModel{}, FacingPose({0, 0, -50})).inside_images);
   EXPECT_FALSE(ProjectDrogueBoxes(rig, DrogueModel{}, FacingPose({900, 0, 2000})).inside_images);
+}
+
+// A facing pose whose rim center projects onto the left-image position `rim_px` at depth
+// `distance_mm`.
+DroguePose PoseWithRimAt(const StereoRig& rig, cv::Point2d rim_px, double distance_mm) {
+  const cv::Vec2d xy = UndistortPixel(rig.K1, rig.D1, rim_px);
+  return FacingPose({xy[0] * distance_mm, xy[1] * distance_mm, distance_mm});
+}
+
+TEST(RenderStereo, DroguePartlyOrWhollyOutsideHasGroundTruthOnlyWhenTheCenterIsInside) {
+  const StereoRig rig = SmallRig();  // the drogue's outline is ~110 px wide at 2000 mm
+  const DrogueModel model;
+  const Background background = PlainBackground();
+  const StereoFrame empty = RenderStereo(RenderOptions{}, rig, model, std::nullopt, background);
+  // The rim center at u = 20: the coupling center (120 mm deeper) at u ~ 37, inside.
+  const StereoFrame center_in =
+      RenderStereo(RenderOptions{}, rig, model, PoseWithRimAt(rig, {20, 200}, 2000), background);
+  EXPECT_FALSE(center_in.inside_images);
+  ASSERT_TRUE(center_in.ground_truth.has_value());
+  EXPECT_GT(center_in.ground_truth->center_px.x, 0);
+  EXPECT_GT(cv::norm(center_in.left_radiance.col(0), empty.left_radiance.col(0), cv::NORM_INF), 50);
+  // The rim center at u = -40: the coupling center at u ~ -20, outside; the drogue's right
+  // part still shows.
+  const StereoFrame center_out =
+      RenderStereo(RenderOptions{}, rig, model, PoseWithRimAt(rig, {-40, 200}, 2000), background);
+  EXPECT_FALSE(center_out.ground_truth.has_value());
+  EXPECT_GT(cv::norm(center_out.left_radiance.colRange(0, 10), empty.left_radiance.colRange(0, 10),
+                     cv::NORM_INF), 50);
+  // Wholly outside (left of the left image, below the right one): the background alone.
+  for (const cv::Point2d rim_px : {cv::Point2d(-200, 200), cv::Point2d(300, 700)}) {
+    const StereoFrame outside =
+        RenderStereo(RenderOptions{}, rig, model, PoseWithRimAt(rig, rim_px, 2000), background);
+    EXPECT_FALSE(outside.ground_truth.has_value()) << rim_px;
+    EXPECT_EQ(cv::norm(outside.left_radiance, empty.left_radiance, cv::NORM_INF), 0) << rim_px;
+    EXPECT_EQ(cv::norm(outside.right_radiance, empty.right_radiance, cv::NORM_INF), 0) << rim_px;
+  }
+}
+
+// The radiance the renderer should give to the probe where the ray through `pixel_px` of
+// the left (else right) camera hits it, gray levels; nullopt if it misses.
+std::optional<float> ProbeRadiance(const StereoRig& rig, bool left, const ProbeOptions& probe,
+                                   const Lighting& lighting, cv::Point2d pixel_px) {
+  const cv::Vec2d xy = UndistortPixel(left ? rig.K1 : rig.K2, left ? rig.D1 : rig.D2, pixel_px);
+  const cv::Vec3d direction =
+      cv::normalize((left ? cv::Matx33d::eye() : rig.R.t()) * cv::Vec3d(xy[0], xy[1], 1));
+  const ProbeHit hit = IntersectProbe(
+      probe, left ? cv::Vec3d(0, 0, 0) : rig.RightCenterInLeftMm(), direction);
+  if (!hit.hit) return std::nullopt;
+  const double cosine = hit.normal_in_left.dot(cv::normalize(lighting.direction_to_light_in_left));
+  return static_cast<float>(255 * probe.albedo *
+                            (lighting.ambient + lighting.directional * std::max(0.0, cosine)));
+}
+
+TEST(RenderStereo, ProbeOverTheDrogueHasTheProbesShadingAndLeavesTheGroundTruth) {
+  // The probe's shading varies across a pixel; its mean differs from the central ray's by
+  // well under a gray level.
+  constexpr double kShadingToleranceGray = 1.0;
+  const StereoRig rig = SmallRig();
+  const DrogueModel model = UntexturedModel();
+  const Background background = PlainBackground();
+  const Lighting lighting;
+  const DroguePose pose = FacingPose({100, 0, 2000});
+  // From the lower right, out of view, towards the coupling center; the tip 200 mm short.
+  const cv::Vec3d center = cv::Vec3d(CouplingCenterInLeftMm(model, pose));
+  ProbeOptions probe;
+  probe.enabled = true;
+  probe.base_in_left_mm = {350, 450, 300};
+  const cv::Vec3d toward = cv::normalize(center - probe.base_in_left_mm);
+  probe.tip_in_left_mm = center - 200 * toward;
+  const StereoFrame with = RenderStereo(RenderOptions{}, rig, model, pose, background, lighting, probe);
+  const StereoFrame without = RenderStereo(RenderOptions{}, rig, model, pose, background, lighting);
+  const StereoFrame empty = RenderStereo(RenderOptions{}, rig, model, std::nullopt, background, lighting);
+  ASSERT_TRUE(with.ground_truth.has_value());
+  ASSERT_TRUE(without.ground_truth.has_value());
+  EXPECT_EQ(with.ground_truth->center_px, without.ground_truth->center_px);
+  EXPECT_EQ(with.ground_truth->center_in_left_mm, without.ground_truth->center_in_left_mm);
+  EXPECT_EQ(with.ground_truth->axis_in_left, without.ground_truth->axis_in_left);
+  // A point on the probe's axis 60 mm behind the tip, over the funnel in both images.
+  const cv::Point3d on_axis(probe.tip_in_left_mm - 60 * toward);
+  for (const bool left : {true, false}) {
+    const cv::Point2d p = (left ? ProjectToLeft(rig, {on_axis}) : ProjectToRight(rig, {on_axis}))[0];
+    const cv::Point pixel(static_cast<int>(std::lround(p.x)), static_cast<int>(std::lround(p.y)));
+    const cv::Mat& image = left ? with.left_radiance : with.right_radiance;
+    const cv::Mat& drogue_only = left ? without.left_radiance : without.right_radiance;
+    const cv::Mat& background_only = left ? empty.left_radiance : empty.right_radiance;
+    ASSERT_TRUE(cv::Rect(0, 0, image.cols, image.rows).contains(pixel)) << p;
+    // The drogue is there without the probe ...
+    EXPECT_GT(std::abs(drogue_only.at<float>(pixel) - background_only.at<float>(pixel)), 5) << p;
+    // ... and the probe covers it, with its own shading.
+    const std::optional<float> expected = ProbeRadiance(rig, left, probe, lighting, pixel);
+    ASSERT_TRUE(expected.has_value()) << p;
+    EXPECT_NEAR(image.at<float>(pixel), *expected, kShadingToleranceGray) << p;
+    EXPECT_GT(std::abs(image.at<float>(pixel) - drogue_only.at<float>(pixel)), 5) << p;
+  }
 }
 
 TEST(MakeBackground, MissingPhotoFallsBackToASeededProceduralTexture) {

@@ -29,20 +29,20 @@ class Builder {
   // Adds a frame, pulling the offset towards the rig axis until the drogue fits.
   ScenarioFrame& Add(double dx, double dy, double distance_mm, double yaw_deg = 0,
                      double pitch_deg = 0, double roll_deg = 0) {
-    const cv::Vec3d axis = s_->rig.RightCenterInLeftMm() / 2;
     for (int percent = 100; percent >= 0; --percent) {
       const double f = percent / 100.0;
-      const DroguePose pose = FacingPose({axis[0] + f * dx, axis[1] + f * dy, distance_mm},
-                                         yaw_deg, pitch_deg, roll_deg);
+      const DroguePose pose = Pose(f * dx, f * dy, distance_mm, yaw_deg, pitch_deg, roll_deg);
       if (ProjectDrogueBoxes(s_->rig, s_->model, pose, kInsideMarginPx).inside_images) {
-        ScenarioFrame frame = defaults_;
-        frame.pose = pose;
-        s_->frames.push_back(frame);
-        return s_->frames.back();
+        return Push(pose);
       }
     }
     throw InputError("scenario " + s_->name + ": the drogue does not fit into the images at " +
                      std::to_string(distance_mm) + " mm");
+  }
+  // Adds a frame at the offset as given, even if the drogue leaves the images.
+  ScenarioFrame& AddUnfitted(double dx, double dy, double distance_mm, double yaw_deg = 0,
+                             double pitch_deg = 0, double roll_deg = 0) {
+    return Push(Pose(dx, dy, distance_mm, yaw_deg, pitch_deg, roll_deg));
   }
   ScenarioFrame& AddNegative() {
     ScenarioFrame frame = defaults_;
@@ -50,8 +50,21 @@ class Builder {
     s_->frames.push_back(frame);
     return s_->frames.back();
   }
+  const Scenario& scenario() const { return *s_; }
 
  private:
+  DroguePose Pose(double dx, double dy, double distance_mm, double yaw_deg, double pitch_deg,
+                  double roll_deg) const {
+    const cv::Vec3d axis = s_->rig.RightCenterInLeftMm() / 2;
+    return FacingPose({axis[0] + dx, axis[1] + dy, distance_mm}, yaw_deg, pitch_deg, roll_deg);
+  }
+  ScenarioFrame& Push(const DroguePose& pose) {
+    ScenarioFrame frame = defaults_;
+    frame.pose = pose;
+    s_->frames.push_back(frame);
+    return s_->frames.back();
+  }
+
   Scenario* s_;
   ScenarioFrame defaults_;
 };
@@ -70,6 +83,51 @@ BackgroundOptions RandomBackground(std::mt19937_64& rng) {
   background.brightness = Uniform(rng, 0.5, 1.0);
   background.seed = rng();
   return background;
+}
+
+// enter-leave: the rim center's left-image column moves by 2% of the image width a frame,
+// from beyond the left edge across the image until the drogue has been wholly beyond the
+// right edge for ~3 frames, then back until it has been wholly inside for ~3 frames; its
+// row swings by 4% of the image height. Positions are back-projected through the left lens.
+void MakeEnterLeave(Builder& b) {
+  constexpr double kDistanceMm = 2500;
+  const StereoRig& rig = b.scenario().rig;
+  const double width = rig.image_size.width, height = rig.image_size.height;
+  const double radius_px = rig.K1(0, 0) * b.scenario().model.OuterRadiusMm() / kDistanceMm;
+  const double step_px = 0.02 * width;
+  std::vector<double> columns;
+  for (double u = -radius_px - 1.5 * step_px; u - radius_px < width - 1 + 3 * step_px; u += step_px) {
+    columns.push_back(u);
+  }
+  for (double u = columns.back() - step_px; u + radius_px > width - 1 - 3 * step_px; u -= step_px) {
+    columns.push_back(u);
+  }
+  const cv::Vec3d axis = rig.RightCenterInLeftMm() / 2;
+  for (std::size_t i = 0; i < columns.size(); ++i) {
+    const double row = (height - 1) / 2 + 0.04 * height * std::sin(2 * CV_PI * i / 48);
+    const cv::Vec2d xy = UndistortPixel(rig.K1, rig.D1, {columns[i], row});
+    b.AddUnfitted(xy[0] * kDistanceMm - axis[0], xy[1] * kDistanceMm - axis[1], kDistanceMm);
+  }
+}
+
+// occlusion: a slowly moving drogue and the probe from `kProbeBaseMm` pointing at the
+// coupling center, its tip `gap` short of it along the probe; the gap shrinks from 1000 to
+// 3 mm, nearly geometrically (by kShrink a frame: the closing slows down).
+void MakeOcclusion(Builder& b) {
+  constexpr int kFrames = 30;
+  constexpr double kShrink = 0.87;
+  const cv::Vec3d kProbeBaseMm = {350, 450, 300};
+  const double last = std::pow(kShrink, kFrames - 1);
+  for (int i = 0; i < kFrames; ++i) {
+    const double t = static_cast<double>(i) / (kFrames - 1);
+    ScenarioFrame& f = b.Add(20 * std::sin(2 * CV_PI * t), 15 * std::sin(CV_PI * t), 1950 - 100 * t,
+                             2 * std::sin(2 * CV_PI * t), 2 * std::cos(2 * CV_PI * t), 5 * t);
+    const cv::Vec3d center(CouplingCenterInLeftMm(b.scenario().model, f.pose));
+    const double gap_mm = 3 + 997 * (std::pow(kShrink, i) - last) / (1 - last);
+    f.probe.enabled = true;
+    f.probe.base_in_left_mm = kProbeBaseMm;
+    f.probe.tip_in_left_mm = center - gap_mm * cv::normalize(center - kProbeBaseMm);
+  }
 }
 
 void MakePaperSweeps(Builder& b, bool horizontal, const std::vector<double>& distances,
@@ -141,6 +199,35 @@ const std::map<std::string, std::function<void(Builder&, std::mt19937_64&)>>& Na
        [](Builder& b, std::mt19937_64& rng) {
          for (int i = 0; i < 20; ++i) b.AddNegative().background = RandomBackground(rng);
        }},
+      {"enter-leave", [](Builder& b, std::mt19937_64&) { MakeEnterLeave(b); }},
+      {"fast",
+       [](Builder& b, std::mt19937_64&) {
+         for (int i = 0; i < 40; ++i) {
+           const double t = i / 40.0;
+           b.Add(230 * std::sin(2 * CV_PI * t), 80 * std::sin(4 * CV_PI * t),
+                 2000 + 50 * std::sin(2 * CV_PI * t), 4 * std::sin(2 * CV_PI * t),
+                 3 * std::cos(2 * CV_PI * t), 20 * t);
+         }
+       }},
+      {"scale",
+       [](Builder& b, std::mt19937_64&) {
+         for (int i = 0; i < 40; ++i) {
+           const double t = i / 39.0;
+           const double distance = i < 30 ? 4000 * std::pow(1500.0 / 4000, i / 29.0)
+                                           : 1500 * std::pow(2000.0 / 1500, (i - 29) / 10.0);
+           b.Add(120 * std::sin(2 * CV_PI * t), 80 * std::sin(CV_PI * t), distance,
+                 3 * std::sin(2 * CV_PI * t), 3 * std::cos(2 * CV_PI * t));
+         }
+       }},
+      {"attitude",
+       [](Builder& b, std::mt19937_64&) {
+         for (int i = 0; i < 40; ++i) {
+           b.Add(150 * std::sin(2 * CV_PI * i / 80), 80 * std::sin(2 * CV_PI * i / 40),
+                 2200 + 100 * std::sin(2 * CV_PI * i / 60), 15 * std::sin(2 * CV_PI * i / 40),
+                 15 * std::cos(2 * CV_PI * (i - 4) / 26), 1.5 * i);
+         }
+       }},
+      {"occlusion", [](Builder& b, std::mt19937_64&) { MakeOcclusion(b); }},
   };
   return builders;
 }
@@ -246,6 +333,17 @@ void ReadBackground(const FileReader& r, const cv::FileNode& n, BackgroundOption
   r.Optional(n, "seed", p, &b->seed);
 }
 
+// The `probe` block: present = enabled; base_mm and tip_mm are required.
+void ReadProbe(const FileReader& r, const cv::FileNode& n, ProbeOptions* probe) {
+  if (n.empty() || n.isNone()) return;
+  const std::string p = "probe.";
+  probe->enabled = true;
+  probe->base_in_left_mm = r.Vector<3>(n["base_mm"], p + "base_mm");
+  probe->tip_in_left_mm = r.Vector<3>(n["tip_mm"], p + "tip_mm");
+  r.Optional(n, "radius_mm", p, &probe->radius_mm);
+  r.Optional(n, "albedo", p, &probe->albedo);
+}
+
 // Adds the frame unless the drogue would leave an image.
 void AddFilePose(Scenario* s, const ScenarioFrame& defaults, const DroguePose& pose, bool visible) {
   ScenarioFrame frame = defaults;
@@ -318,12 +416,14 @@ Scenario LoadScenarioFile(const std::string& path) {
     ReadSensor(r, root["sensor"], &defaults.sensor);
     ReadLighting(r, root["lighting"], &defaults.lighting);
     ReadBackground(r, root["background"], &defaults.background);
+    ReadProbe(r, root["probe"], &defaults.probe);
     try {
       s.model.Check();
       s.render.Check();
       defaults.sensor.Check();
       defaults.lighting.Check();
       defaults.background.Check();
+      defaults.probe.Check();
     } catch (const InputError& e) {
       throw InputError(path + ": " + e.what());
     }
@@ -374,7 +474,7 @@ StereoFrame RenderScenarioFrame(const Scenario& scenario, int index) {
   StereoFrame frame = RenderStereo(
       scenario.render, scenario.rig, scenario.model,
       f.drogue_visible ? std::optional<DroguePose>(f.pose) : std::nullopt,
-      MakeBackground(f.background), f.lighting);
+      MakeBackground(f.background), f.lighting, f.probe);
   frame.left = ApplySensor(f.sensor, frame.left_radiance, Camera::kLeft, scenario.seed, index);
   frame.right = ApplySensor(f.sensor, frame.right_radiance, Camera::kRight, scenario.seed, index);
   if (frame.ground_truth) frame.ground_truth->frame = index;

@@ -4,9 +4,11 @@
 // the midpoint of the two camera centers, parallel to the left optical axis; "distance" is
 // the rim center's z in the left frame, mm. The paper's robot arm (section 3.1) moves the
 // drogue by +-200 mm in X, +-400 mm in Y and +-100 mm in Z about a nominal 2000 mm, facing
-// the cameras, without rotation. Every pose keeps the whole drogue inside both images: a
-// named scenario pulls an offset towards the rig axis until it fits, a scenario file skips
-// the frame (and counts it in skipped_frames).
+// the cameras, without rotation. Every pose but those of enter-leave keeps the whole drogue
+// inside both images: a named scenario pulls an offset towards the rig axis until it fits,
+// a scenario file skips the frame (and counts it in skipped_frames). A frame has ground
+// truth only while the coupling center projects inside the left image (renderer.h). Motion
+// figures are for the paper's rig (PaperRig), of the coupling center in the left image.
 //
 // Named scenarios (MakeNamedScenario; `seed` keys the noise and any random choice):
 // - smoke: 2 frames at moderate offsets near 2000 mm (a quick end-to-end check).
@@ -24,6 +26,31 @@
 // - sequence: 30 frames of smooth motion (approach from 3000 to 1800 mm with a lateral
 //   sinusoid and a slow small attitude change), for tracking.
 // - negatives: 20 frames without the drogue (backgrounds only), for detector training.
+// - enter-leave: 74 frames at 2500 mm, facing the rig: the drogue starts wholly left of the
+//   left image (2 frames), enters at its left edge, crosses it, leaves at its right edge, is
+//   wholly out of view for 5 frames (turning back unseen), re-enters at the right edge and
+//   is wholly inside for the last 3 frames. The rim center moves 2% of the image width a
+//   frame horizontally with a +-4% of the height vertical swing: 37.0-37.7 px/frame. 13
+//   frames have no ground truth (2 + 5 out of view, 6 partly visible with the center out).
+//   It has 74 frames, not ~40, because a crossing at <= 40 px/frame takes ~55 alone.
+// - fast: 40 frames near 2000 mm (1950..2050) on a 1:2 Lissajous figure eight (X +-230 mm,
+//   Y +-80 mm): 28-58 px/frame (median 35), small attitude changes (yaw +-4, pitch +-3,
+//   roll 0..20 deg).
+// - scale: 40 frames approaching from 4000 to 1500 mm in 30 frames (geometric: the image
+//   of the drogue grows 3.4% a frame, 167 -> 446 px wide), then backing out to 2000 mm in
+//   10 (2.8% a frame); X +-120 mm, Y 0..80 mm drift, yaw and pitch +-3 deg: 7-26 px/frame.
+// - attitude: 40 frames near 2200 mm (2100..2300) with yaw = 15 sin(2 pi i/40) and pitch =
+//   15 cos(2 pi (i-4)/26) deg (both reach +-15), roll 1.5 deg/frame, slow X (+-150 mm, half
+//   a period) and Y (+-80 mm) drift: 4-25 px/frame.
+// - occlusion: 30 frames of docking: the drogue slowly moving (X +-20 mm, Y 0..15 mm,
+//   1950 -> 1850 mm, attitude under 3 deg: 3-8 px/frame) and the probe (probe.h: 25 mm
+//   radius, albedo 0.35) from a base at (350, 450, 300) mm in the left frame (lower right
+//   of the cameras, out of view in both) pointing at the coupling center, its tip 1000 mm
+//   short of it in frame 0, closing by ~13% a frame to 3 mm in the last. The probe enters
+//   the image at the bottom edge and crosses the drogue from its lower right; seen from the
+//   left camera it is clear of the drogue in frames 0-9, over the funnel from frame 10,
+//   over part of the coupling's hole from 17 and over >= 90% of it from 24: heavy
+//   occlusion, where an honest estimator says "lost". The ground truth is unchanged.
 //
 // Scenario file (LoadScenarioFile), OpenCV FileStorage YAML; every key but one of `poses` /
 // `sweep` is optional; positions are rim centers in the left frame, mm:
@@ -37,6 +64,9 @@
 //   lighting: { direction_to_light: [-0.3, -0.5, -1], directional: 0.75, ambient: 0.35 }
 //   background: { image: building.jpg, distance_mm: 6000, mm_per_texel: 4,
 //                 offset_mm: [0, 0], brightness: 0.8, seed: 1 }
+//   probe: { base_mm: [350, 450, 300], tip_mm: [117, 0, 1900],  # the refueling probe in
+//            radius_mm: 25, albedo: 0.35 }  # every frame (probe.h); present = enabled,
+//                                           # base_mm and tip_mm required (left frame, mm)
 //   poses:                          # a list of frames ...
 //     - { position_mm: [0, 0, 2000], yaw_deg: 0, pitch_deg: 0, roll_deg: 0, visible: 1 }
 //   sweep:                          # ... or a linear sweep
@@ -50,6 +80,7 @@
 
 #include "drogue/camera/stereo_rig.h"
 #include "drogue/sim/drogue_model.h"
+#include "drogue/sim/probe.h"
 #include "drogue/sim/renderer.h"
 #include "drogue/sim/sensor.h"
 
@@ -61,6 +92,7 @@ struct ScenarioFrame {
   SensorOptions sensor;
   Lighting lighting;
   BackgroundOptions background;
+  ProbeOptions probe;                // the refueling probe (disabled: none)
 };
 
 struct Scenario {

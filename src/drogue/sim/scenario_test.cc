@@ -1,5 +1,8 @@
 #include "drogue/sim/scenario.h"
 
+#include <algorithm>
+#include <array>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 
@@ -40,19 +43,227 @@ fs::path WriteFile(const fs::path& path, const std::string& text) {
   return path;
 }
 
-TEST(MakeNamedScenario, EveryNamedScenarioKeepsTheDrogueInsideBothImages) {
+TEST(MakeNamedScenario, EveryNamedScenarioButEnterLeaveKeepsTheDrogueInsideBothImages) {
   const std::map<std::string, std::size_t> sizes = {
-      {"smoke", 2},   {"paper", 100},   {"paper-horizontal", 33}, {"paper-vertical", 33},
-      {"offsets", 9}, {"hard", 40},     {"sequence", 30},         {"negatives", 20}};
+      {"smoke", 2},    {"paper", 100},   {"paper-horizontal", 33}, {"paper-vertical", 33},
+      {"offsets", 9},  {"hard", 40},     {"sequence", 30},         {"negatives", 20},
+      {"enter-leave", 74}, {"fast", 40}, {"scale", 40},            {"attitude", 40},
+      {"occlusion", 30}};
   ASSERT_EQ(NamedScenarioNames().size(), sizes.size());
   for (const std::string& name : NamedScenarioNames()) {
     const Scenario s = MakeNamedScenario(name, 3);
     EXPECT_EQ(s.frames.size(), sizes.at(name)) << name;
+    if (name == "enter-leave") continue;
     for (const ScenarioFrame& f : s.frames) {
       if (!f.drogue_visible) continue;
       EXPECT_TRUE(ProjectDrogueBoxes(s.rig, s.model, f.pose).inside_images) << name;
     }
   }
+}
+
+// The coupling center's raw left-image position in frame `i`, px.
+cv::Point2d CenterPx(const Scenario& s, int i) {
+  return ProjectToLeft(s.rig, {CouplingCenterInLeftMm(s.model, s.frames[i].pose)})[0];
+}
+
+// Whether frame `i` has ground truth: the rule of renderer.h.
+bool HasGroundTruth(const Scenario& s, int i) {
+  const cv::Point2d c = CenterPx(s, i);
+  return CouplingCenterInLeftMm(s.model, s.frames[i].pose).z > 1 && c.x >= 0 && c.y >= 0 &&
+         c.x <= s.rig.image_size.width - 1 && c.y <= s.rig.image_size.height - 1;
+}
+
+// The coupling center's motion between consecutive frames that both have ground truth, px.
+std::vector<double> MotionPx(const Scenario& s) {
+  std::vector<double> motion;
+  for (int i = 1; i < static_cast<int>(s.frames.size()); ++i) {
+    if (HasGroundTruth(s, i - 1) && HasGroundTruth(s, i)) {
+      motion.push_back(cv::norm(CenterPx(s, i) - CenterPx(s, i - 1)));
+    }
+  }
+  return motion;
+}
+
+// Prints (ctest -V) and returns min, median, max of `values`.
+std::array<double, 3> Summary(const std::string& what, std::vector<double> values) {
+  std::sort(values.begin(), values.end());
+  const std::array<double, 3> summary = {values.front(), values[values.size() / 2], values.back()};
+  std::printf("%s: min %.1f, median %.1f, max %.1f (%zu values)\n", what.c_str(), summary[0],
+              summary[1], summary[2], values.size());
+  return summary;
+}
+
+TEST(MakeNamedScenario, StageOneScenariosAreDeterministicAndIndependentOfTheSeed) {
+  for (const char* name : {"enter-leave", "fast", "scale", "attitude", "occlusion"}) {
+    const Scenario a = MakeNamedScenario(name, 3), again = MakeNamedScenario(name, 3);
+    const Scenario other = MakeNamedScenario(name, 4);
+    ASSERT_EQ(a.frames.size(), again.frames.size()) << name;
+    ASSERT_EQ(a.frames.size(), other.frames.size()) << name;
+    for (std::size_t i = 0; i < a.frames.size(); ++i) {
+      for (const Scenario* b : {&again, &other}) {
+        EXPECT_EQ(a.frames[i].pose.rim_center_in_left_mm, b->frames[i].pose.rim_center_in_left_mm);
+        EXPECT_EQ(a.frames[i].pose.rotation_left_from_drogue, b->frames[i].pose.rotation_left_from_drogue);
+        EXPECT_EQ(a.frames[i].probe.tip_in_left_mm, b->frames[i].probe.tip_in_left_mm);
+      }
+    }
+  }
+}
+
+TEST(MakeNamedScenario, EnterLeaveLeavesAndReentersTheViewAt25To40PxPerFrame) {
+  const Scenario s = MakeNamedScenario("enter-leave");
+  const int n = static_cast<int>(s.frames.size());
+  const cv::Rect2d image(0, 0, s.rig.image_size.width - 1, s.rig.image_size.height - 1);
+  std::string classes;  // per frame: '-' wholly out of the left image, 'p' partly, 'i' inside
+  for (int i = 0; i < n; ++i) {
+    const cv::Rect2d box = ProjectDrogueBoxes(s.rig, s.model, s.frames[i].pose).left_px;
+    const bool inside = (box & image).area() == box.area();
+    classes += (box & image).empty() ? '-' : inside ? 'i' : 'p';
+    EXPECT_NEAR(s.frames[i].pose.rim_center_in_left_mm[2], 2500, 1e-9);
+  }
+  std::printf("enter-leave frames: %s\n", classes.c_str());  // aligned with the next line
+  // Out of view at the start, partly in, inside, partly out, out of view, back in.
+  EXPECT_EQ(classes.substr(0, 2), "--");
+  EXPECT_EQ(classes.substr(n - 3), "iii");
+  const std::size_t gap = classes.find("-", 2);
+  ASSERT_NE(gap, std::string::npos);
+  EXPECT_NE(classes.substr(2, gap - 2).find('i'), std::string::npos);
+  EXPECT_GE(classes.find_first_not_of('-', gap) - gap, 4u);
+  int without_truth = 0;
+  std::string truth;  // per frame: 't' with ground truth, '.' without
+  for (int i = 0; i < n; ++i) {
+    without_truth += !HasGroundTruth(s, i);
+    truth += HasGroundTruth(s, i) ? 't' : '.';
+  }
+  std::printf("ground truth:       %s (%d of %d frames without)\n", truth.c_str(), without_truth, n);
+  EXPECT_GE(without_truth, 10);
+  const std::array<double, 3> motion = Summary("enter-leave motion px/frame", MotionPx(s));
+  EXPECT_GE(motion[0], 25);
+  EXPECT_LE(motion[2], 40);
+}
+
+TEST(RenderScenarioFrame, EnterLeaveWritesGroundTruthRowsOnlyForCentersInsideTheImage) {
+  const Scenario s = MakeNamedScenario("enter-leave", 1, SmallRig());
+  const fs::path dir = TempDir("enter_leave");
+  int with_truth = 0, without_truth = 0;
+  {
+    DatasetWriter writer(dir.string(), s.rig);
+    for (int i = 0; i < static_cast<int>(s.frames.size()); i += 3) {
+      const StereoFrame frame = RenderScenarioFrame(s, i);
+      EXPECT_EQ(frame.ground_truth.has_value(), HasGroundTruth(s, i)) << i;
+      ++(frame.ground_truth ? with_truth : without_truth);
+      writer.Add(i, frame.left, frame.right, frame.ground_truth);
+    }
+    writer.Finish();
+  }
+  EXPECT_GT(with_truth, 10);
+  EXPECT_GE(without_truth, 3);
+  const std::vector<GroundTruthRow> rows = ReadGroundTruth((dir / "groundtruth.csv").string());
+  EXPECT_EQ(static_cast<int>(rows.size()), with_truth);
+  for (const GroundTruthRow& row : rows) {
+    EXPECT_GE(row.center_px.x, 0);
+    EXPECT_GE(row.center_px.y, 0);
+    EXPECT_LE(row.center_px.x, s.rig.image_size.width - 1);
+    EXPECT_LE(row.center_px.y, s.rig.image_size.height - 1);
+  }
+}
+
+TEST(MakeNamedScenario, FastMovesTensOfPixelsPerFrameWithSmallAttitudeChanges) {
+  const Scenario s = MakeNamedScenario("fast");
+  const std::array<double, 3> motion = Summary("fast motion px/frame", MotionPx(s));
+  EXPECT_GE(motion[0], 25);
+  EXPECT_GE(motion[2], 50);
+  EXPECT_LE(motion[2], 60);
+  for (const ScenarioFrame& f : s.frames) {
+    EXPECT_LT(std::acos(AxisInLeft(f.pose)[2]) * 180 / CV_PI, 5.5);
+  }
+}
+
+TEST(MakeNamedScenario, ScaleApproachesFrom4000To1500MmAndBacksOut) {
+  const Scenario s = MakeNamedScenario("scale");
+  std::vector<double> distances, growth;
+  for (std::size_t i = 0; i < s.frames.size(); ++i) {
+    distances.push_back(s.frames[i].pose.rim_center_in_left_mm[2]);
+    if (i > 0) growth.push_back(100 * std::abs(distances[i - 1] / distances[i] - 1));
+  }
+  EXPECT_NEAR(distances.front(), 4000, 1e-9);
+  EXPECT_NEAR(*std::min_element(distances.begin(), distances.end()), 1500, 1e-9);
+  EXPECT_NEAR(distances.back(), 2000, 1e-9);
+  const std::array<double, 3> change = Summary("scale: image size change %/frame", growth);
+  EXPECT_LE(change[2], 3.5);
+  Summary("scale motion px/frame", MotionPx(s));
+}
+
+TEST(MakeNamedScenario, AttitudeSwingsYawAndPitchUpTo15Degrees) {
+  const Scenario s = MakeNamedScenario("attitude");
+  double max_yaw = 0, max_pitch = 0;
+  for (const ScenarioFrame& f : s.frames) {
+    // Axis = Ry(yaw) Rx(pitch) z = (cos p sin y, -sin p, cos p cos y).
+    const cv::Vec3d axis = AxisInLeft(f.pose);
+    max_yaw = std::max(max_yaw, std::abs(std::atan2(axis[0], axis[2])) * 180 / CV_PI);
+    max_pitch = std::max(max_pitch, std::abs(std::asin(axis[1])) * 180 / CV_PI);
+  }
+  EXPECT_NEAR(max_yaw, 15, 1e-6);
+  EXPECT_NEAR(max_pitch, 15, 1e-6);
+  Summary("attitude motion px/frame", MotionPx(s));
+}
+
+// The fraction of `num` points on the circle of `radius_mm` about the coupling axis at
+// axial depth `depth_mm` (drogue frame) whose left-camera line of sight the probe blocks.
+double ProbeCover(const Scenario& s, int i, double radius_mm, double depth_mm) {
+  const ScenarioFrame& f = s.frames[i];
+  int covered = 0, num = 0;
+  for (double r : {0.0, radius_mm / 4, radius_mm / 2, 3 * radius_mm / 4, radius_mm}) {
+    for (int k = 0; k < (r == 0 ? 1 : 24); ++k, ++num) {
+      const double a = 2 * CV_PI * k / 24;
+      const cv::Vec3d p = f.pose.rotation_left_from_drogue *
+                              cv::Vec3d(r * std::cos(a), r * std::sin(a), depth_mm) +
+                          f.pose.rim_center_in_left_mm;
+      const ProbeHit hit = IntersectProbe(f.probe, {0, 0, 0}, cv::normalize(p));
+      covered += hit.hit && hit.distance_mm < cv::norm(p);
+    }
+  }
+  return static_cast<double>(covered) / num;
+}
+
+TEST(MakeNamedScenario, OcclusionProbeAdvancesFromOutOfViewUntilItCoversTheHole) {
+  const Scenario s = MakeNamedScenario("occlusion");
+  const int n = static_cast<int>(s.frames.size());
+  std::string hole_cover, outline_cover;
+  for (int i = 0; i < n; ++i) {
+    const ScenarioFrame& f = s.frames[i];
+    ASSERT_TRUE(f.probe.enabled);
+    EXPECT_NO_THROW(f.probe.Check());
+    EXPECT_TRUE(HasGroundTruth(s, i));
+    const double hole = ProbeCover(s, i, s.model.hole_diameter_mm / 2, s.model.depth_mm);
+    const double outline = ProbeCover(s, i, s.model.OuterRadiusMm(), 0);
+    hole_cover += std::to_string(std::min(9, static_cast<int>(std::lround(10 * hole))));
+    outline_cover += std::to_string(std::min(9, static_cast<int>(std::lround(10 * outline))));
+  }
+  std::printf("occlusion: hole covered (tenths) per frame:    %s\n", hole_cover.c_str());
+  std::printf("occlusion: outline covered (tenths) per frame: %s\n", outline_cover.c_str());
+  // The base is out of view in both images.
+  const cv::Point3d base(s.frames[0].probe.base_in_left_mm);
+  const cv::Rect2d image(0, 0, s.rig.image_size.width - 1, s.rig.image_size.height - 1);
+  EXPECT_FALSE(image.contains(ProjectToLeft(s.rig, {base})[0]));
+  EXPECT_FALSE(image.contains(ProjectToRight(s.rig, {base})[0]));
+  // The tip goes from ~1000 mm short of the coupling center to touching it.
+  auto gap = [&](int i) {
+    return cv::norm(cv::Vec3d(CouplingCenterInLeftMm(s.model, s.frames[i].pose)) -
+                    s.frames[i].probe.tip_in_left_mm);
+  };
+  EXPECT_NEAR(gap(0), 1000, 1e-6);
+  EXPECT_NEAR(gap(n - 1), 3, 1e-6);
+  // Clear of the hole first, over all of it at the end; seen from the lower right.
+  EXPECT_EQ(ProbeCover(s, 0, s.model.OuterRadiusMm(), 0), 0);
+  EXPECT_EQ(ProbeCover(s, n - 1, s.model.hole_diameter_mm / 2, s.model.depth_mm), 1);
+  const ScenarioFrame& last = s.frames[n - 1];
+  const cv::Vec3d along = cv::normalize(last.probe.tip_in_left_mm - last.probe.base_in_left_mm);
+  const cv::Point2d behind_tip =
+      ProjectToLeft(s.rig, {cv::Point3d(last.probe.tip_in_left_mm - 300 * along)})[0];
+  EXPECT_GT(behind_tip.x, CenterPx(s, n - 1).x);
+  EXPECT_GT(behind_tip.y, CenterPx(s, n - 1).y);
+  const std::array<double, 3> motion = Summary("occlusion drogue motion px/frame", MotionPx(s));
+  EXPECT_LE(motion[2], 10);
 }
 
 TEST(MakeNamedScenario, PaperScenarioFollowsTheRobotArmProtocol) {
@@ -168,6 +379,39 @@ poses:
   EXPECT_FALSE(s.frames[2].drogue_visible);
 }
 
+TEST(LoadScenarioFile, ReadsTheProbeForEveryFrameAndRequiresItsEnds) {
+  const fs::path dir = TempDir("probe");
+  const fs::path file = WriteFile(dir / "probe.yaml", R"(%YAML:1.0
+---
+probe: { base_mm: [350, 450, 300], tip_mm: [117, 0, 1900], radius_mm: 20 }
+sweep: { start_mm: [0, 0, 2000], end_mm: [100, 0, 2000], steps: 3 }
+)");
+  const Scenario s = LoadScenarioFile(file.string());
+  ASSERT_EQ(s.frames.size(), 3u);
+  for (const ScenarioFrame& f : s.frames) {
+    EXPECT_TRUE(f.probe.enabled);
+    EXPECT_EQ(f.probe.base_in_left_mm, cv::Vec3d(350, 450, 300));
+    EXPECT_EQ(f.probe.tip_in_left_mm, cv::Vec3d(117, 0, 1900));
+    EXPECT_DOUBLE_EQ(f.probe.radius_mm, 20);
+    EXPECT_DOUBLE_EQ(f.probe.albedo, ProbeOptions{}.albedo);
+  }
+  EXPECT_FALSE(LoadScenarioFile(WriteFile(dir / "none.yaml", R"(%YAML:1.0
+---
+poses: [ { position_mm: [0, 0, 2000] } ]
+)").string()).frames[0].probe.enabled);
+  const fs::path bad = WriteFile(dir / "bad.yaml", R"(%YAML:1.0
+---
+probe: { base_mm: [350, 450, 300] }
+poses: [ { position_mm: [0, 0, 2000] } ]
+)");
+  try {
+    LoadScenarioFile(bad.string());
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("probe.tip_mm"), std::string::npos) << e.what();
+  }
+}
+
 TEST(LoadScenarioFile, MissingKeyThrowsNamingTheFileAndTheKey) {
   const fs::path file = WriteFile(TempDir("bad") / "bad.yaml", R"(%YAML:1.0
 ---
@@ -198,7 +442,7 @@ TEST(LoadScenarioFile, UnreadableOrMalformedFilesThrowInputError) {
 }
 
 TEST(LoadScenarioFile, TheCommittedExampleFilesLoad) {
-  for (const char* name : {"sweep-horizontal.yaml", "poses-tilted.yaml"}) {
+  for (const char* name : {"sweep-horizontal.yaml", "poses-tilted.yaml", "probe-fixed.yaml"}) {
     const Scenario s = LoadScenarioFile(std::string(DROGUE_DATA_DIR) + "/scenarios/" + name);
     EXPECT_FALSE(s.frames.empty()) << name;
     EXPECT_EQ(s.skipped_frames, 0) << name;
