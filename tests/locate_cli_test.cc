@@ -1,6 +1,9 @@
 // End-to-end: `drogue render` a smoke dataset, then `drogue locate` (with the detector, no
 // box) and `drogue track` on it find the ground-truth center; bad input exits with 2.
 #include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <vector>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -72,6 +75,31 @@ TEST_F(LocateCli, RejectsABadBoxAndAMissingImageWithExitTwo) {
   EXPECT_EQ(missing.exit_code, 2);
   EXPECT_NE(missing.err.find("/nonexistent.png"), std::string::npos) << missing.err;
   EXPECT_TRUE(missing.out.empty());
+}
+
+TEST_F(LocateCli, TrackSkipsUnreadableAndUnpairedFramesAndGoesOn) {
+  // A copy of the dataset with frame 2 on the left only and an empty right frame 3.
+  const fs::path copy = dir_.string() + "_bad";
+  fs::remove_all(copy);
+  fs::copy(dir_, copy, fs::copy_options::recursive);
+  fs::copy(Frame("left"), drogue::FramePath(copy.string(), "left", 2));
+  fs::copy(Frame("left"), drogue::FramePath(copy.string(), "left", 3));
+  std::ofstream(drogue::FramePath(copy.string(), "right", 3)).close();
+  const CommandRun run = RunDrogue("track " + copy.string());
+  fs::remove_all(copy);
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_NE(run.err.find("left/ has 4 frames, right/ 3"), std::string::npos) << run.err;
+  EXPECT_NE(run.err.find("skipped: " + drogue::FramePath(copy.string(), "right", 2) + ": missing"),
+            std::string::npos) << run.err;
+  std::stringstream lines(run.out);
+  std::string line;
+  std::vector<std::string> status;
+  while (std::getline(lines, line)) status.push_back(nlohmann::json::parse(line)["status"]);
+  EXPECT_EQ(status, (std::vector<std::string>{"ok", "ok", "lost", "lost"})) << run.out;
+  const CommandRun video = RunDrogue("track --calib " + (dir_ / "calib.yaml").string() +
+                                     " --left-video /nonexistent.avi --right-video /nonexistent.avi");
+  EXPECT_EQ(video.exit_code, 2);
+  EXPECT_NE(video.err.find("/nonexistent.avi: cannot open video"), std::string::npos) << video.err;
 }
 
 }  // namespace

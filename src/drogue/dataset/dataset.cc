@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <iterator>
 #include <set>
 
 #include <opencv2/imgcodecs.hpp>
@@ -94,9 +95,26 @@ Dataset Dataset::Open(const std::string& dir) {
   Dataset dataset;
   dataset.dir_ = dir;
   dataset.rig_ = ReadStereoRig(calib);
-  std::set<int> ids = FrameIdsIn(fs::path(dir) / "left");
-  ids.merge(FrameIdsIn(fs::path(dir) / "right"));
+  const std::set<int> left = FrameIdsIn(fs::path(dir) / "left");
+  const std::set<int> right = FrameIdsIn(fs::path(dir) / "right");
+  std::set<int> ids = left;
+  ids.insert(right.begin(), right.end());
   dataset.frame_ids_.assign(ids.begin(), ids.end());
+  std::vector<int> unpaired;
+  std::set_symmetric_difference(left.begin(), left.end(), right.begin(), right.end(),
+                                std::back_inserter(unpaired));
+  if (!unpaired.empty()) {
+    constexpr std::size_t kListed = 5;
+    std::string listed;
+    for (std::size_t i = 0; i < std::min(unpaired.size(), kListed); ++i) {
+      listed += (i ? ", " : "") + std::to_string(unpaired[i]);
+    }
+    dataset.pairing_message_ =
+        dir + ": left/ has " + std::to_string(left.size()) + " frames, right/ " +
+        std::to_string(right.size()) + "; " + std::to_string(unpaired.size()) +
+        " frame(s) on one side only (" + listed + (unpaired.size() > kListed ? ", ..." : "") +
+        ") will be lost";
+  }
   const std::string truth = (fs::path(dir) / "groundtruth.csv").string();
   if (fs::exists(truth)) dataset.ground_truth_ = ReadGroundTruth(truth);
   return dataset;

@@ -56,6 +56,9 @@ class Dataset {
   int num_frames() const { return static_cast<int>(frame_ids_.size()); }
   // Sorted ids of the frames present in left/ or right/ (file names NNNNNN.png).
   const std::vector<int>& frame_ids() const { return frame_ids_; }
+  // Non-empty when left/ and right/ hold different frames: their counts and the first ids
+  // present on one side only.
+  const std::string& pairing_message() const { return pairing_message_; }
   // Loads both images of a frame; never throws for a bad or missing file.
   Frame Load(int id) const;
   // Empty without groundtruth.csv.
@@ -66,6 +69,7 @@ class Dataset {
   std::string dir_;
   StereoRig rig_;
   std::vector<int> frame_ids_;
+  std::string pairing_message_;
   std::vector<GroundTruthRow> ground_truth_;
 };
 

@@ -64,6 +64,7 @@ TEST(Dataset, RoundTripKeepsImagesCalibrationAndGroundTruth) {
   EXPECT_NEAR(dataset.GroundTruthFor(2)->center_px.x, 30.5, 1e-6);
   EXPECT_EQ(dataset.GroundTruthFor(2)->frame, 2);
   EXPECT_FALSE(dataset.GroundTruthFor(1).has_value());
+  EXPECT_EQ(dataset.pairing_message(), "");
 }
 
 TEST(Dataset, MissingOrWrongSizedFrameIsReportedNotThrown) {
@@ -77,6 +78,9 @@ TEST(Dataset, MissingOrWrongSizedFrameIsReportedNotThrown) {
   cv::imwrite(FramePath(dir.string(), "left", 2), cv::Mat(10, 10, CV_8UC1, cv::Scalar(0)));
   const Dataset dataset = Dataset::Open(dir.string());
   EXPECT_EQ(dataset.frame_ids(), (std::vector<int>{0, 1, 2}));
+  EXPECT_NE(dataset.pairing_message().find("left/ has 3 frames, right/ 2"), std::string::npos)
+      << dataset.pairing_message();
+  EXPECT_NE(dataset.pairing_message().find("(1)"), std::string::npos) << dataset.pairing_message();
   EXPECT_TRUE(dataset.Load(0).error.empty());
   const Dataset::Frame missing = dataset.Load(1);
   EXPECT_NE(missing.error.find("right/000001.png: missing"), std::string::npos) << missing.error;

@@ -248,8 +248,8 @@ ExperimentResult RunExperiment(const ExperimentOptions& options,
       const Timer method_timer;
       if (progress) progress("run " + method, 0, dataset.num_frames());
       DatasetSource source(dataset);
-      summaries.emplace_back(method, RunSequence(sequence, source, writer, [&](int done, int n) {
-                               if (progress) progress("run " + method, done, n);
+      summaries.emplace_back(method, RunSequence(sequence, source, writer, [&](const SequenceProgress& p) {
+                               if (progress) progress("run " + method, p.done, p.total);
                              }));
       run_s.push_back(method_timer.ElapsedMs() / 1000);
     }

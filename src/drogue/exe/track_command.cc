@@ -39,12 +39,19 @@ void RunTrack(TrackArgs& args) {
     source = std::move(pair);
   } else {
     dataset = Dataset::Open(args.dir);
+    CheckInput(dataset->num_frames() > 0, args.dir + ": no frames (NNNNNN.png) in left/ or right/");
+    if (!dataset->pairing_message().empty()) {
+      std::fprintf(stderr, "track: %s\n", dataset->pairing_message().c_str());
+    }
     source = std::make_unique<DatasetSource>(*dataset);
   }
   ResultsWriter writer(args.out);
   Progress progress("track", std::max(source->num_frames(), 0));
-  const SequenceSummary summary = RunSequence(args.sequence, *source, writer,
-                                              [&](int done, int) { progress.Update(done); });
+  const SequenceSummary summary =
+      RunSequence(args.sequence, *source, writer, [&](const SequenceProgress& p) {
+        if (!p.unreadable.empty()) progress.Note("skipped: " + p.unreadable);
+        progress.Update(p.done);
+      });
   progress.Finish();
   std::fprintf(stderr, "track: %d frames, %d lost, %d unreadable, %d detector runs\n",
                summary.frames, summary.lost, summary.unreadable, summary.detections);

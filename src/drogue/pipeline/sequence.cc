@@ -137,7 +137,8 @@ void SequenceOptions::Check() const {
 }
 
 SequenceSummary RunSequence(const SequenceOptions& options, FrameSource& source,
-                            ResultsWriter& writer, const std::function<void(int, int)>& on_frame) {
+                            ResultsWriter& writer,
+                            const std::function<void(const SequenceProgress&)>& on_frame) {
   options.Check();
   const Locator locator(options.locate, source.rig());
   std::unique_ptr<StageOne> stage_one;
@@ -210,7 +211,7 @@ SequenceSummary RunSequence(const SequenceOptions& options, FrameSource& source,
     writer.Write(result);
     ++summary.frames;
     if (!result.ok) ++summary.lost;
-    if (on_frame) on_frame(summary.frames, source.num_frames());
+    if (on_frame) on_frame({summary.frames, source.num_frames(), frame.error});
   }
   for (auto& [stage, list] : times) summary.timing.emplace_back(stage, SummarizeTimes(list));
   return summary;

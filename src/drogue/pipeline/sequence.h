@@ -98,11 +98,18 @@ struct SequenceSummary {
   std::vector<std::pair<std::string, StageTiming>> timing;  // per stage, pipeline order
 };
 
+// Progress of a run, reported after every frame.
+struct SequenceProgress {
+  int done = 0;              // frames finished
+  int total = -1;            // frames in the stream, -1 when unknown
+  std::string unreadable;    // why this frame could not be read ("" when it was read)
+};
+
 // Runs the pipeline on every frame of `source`, writing one line per frame to `writer` (a
 // frame that cannot be read is written as lost with the reason, and the run goes on);
-// `on_frame(done, total)` reports progress (total -1 when unknown).
+// `on_frame` is called after each frame.
 SequenceSummary RunSequence(const SequenceOptions& options, FrameSource& source,
                             ResultsWriter& writer,
-                            const std::function<void(int, int)>& on_frame = {});
+                            const std::function<void(const SequenceProgress&)>& on_frame = {});
 
 }  // namespace drogue

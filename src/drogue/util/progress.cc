@@ -35,6 +35,11 @@ void Progress::Update(int done) {
   std::fflush(stream_);
 }
 
+void Progress::Note(const std::string& line) {
+  std::fprintf(stream_, "%s%s: %s\n", is_terminal_ ? "\r\033[K" : "", label_.c_str(), line.c_str());
+  std::fflush(stream_);
+}
+
 void Progress::Finish() {
   if (finished_ || total_ <= 0) return;
   finished_ = true;

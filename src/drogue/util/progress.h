@@ -17,6 +17,8 @@ class Progress {
   ~Progress();
   // Reports that `done` of `total` items are finished.
   void Update(int done);
+  // Prints `line` on its own line (clearing a terminal's bar first; the next Update redraws it).
+  void Note(const std::string& line);
   // Finishes the line (called by the destructor if not before).
   void Finish();
 
