@@ -213,6 +213,12 @@ SequenceSummary RunSequence(const SequenceOptions& options, FrameSource& source,
     if (!result.ok) ++summary.lost;
     if (on_frame) on_frame({summary.frames, source.num_frames(), frame.error});
   }
+  // Pipeline order: stage 1 first, "total" last, the others as first seen.
+  auto rank = [](const std::string& stage) {
+    return stage == "detect" ? 0 : stage == "track" ? 1 : stage == "retry" ? 2 : stage == "total" ? 4 : 3;
+  };
+  std::stable_sort(times.begin(), times.end(),
+                   [&](const auto& a, const auto& b) { return rank(a.first) < rank(b.first); });
   for (auto& [stage, list] : times) summary.timing.emplace_back(stage, SummarizeTimes(list));
   return summary;
 }
