@@ -28,8 +28,9 @@
 // - negatives: 20 frames without the drogue (backgrounds only), for detector training.
 // - enter-leave: 74 frames at 2500 mm, facing the rig: the drogue starts wholly left of the
 //   left image (2 frames), enters at its left edge, crosses it, leaves at its right edge, is
-//   wholly out of view for 5 frames (turning back unseen), re-enters at the right edge and
-//   is wholly inside for the last 3 frames. The rim center moves 2% of the image width a
+//   wholly outside the left image for 5 frames (turning back unseen; the right camera,
+//   whose image of it lies ~260 px further left, still sees part of it), re-enters at the
+//   right edge and is wholly inside for the last 3 frames. The rim center moves 2% of the image width a
 //   frame horizontally with a +-4% of the height vertical swing: 37.0-37.7 px/frame. 13
 //   frames have no ground truth (2 + 5 out of view, 6 partly visible with the center out).
 //   It has 74 frames, not ~40, because a crossing at <= 40 px/frame takes ~55 alone.
