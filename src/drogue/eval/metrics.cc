@@ -59,6 +59,36 @@ void SummarizeDelays(const std::vector<Reacquisition>& events, std::optional<dou
 }
 
 // Appearances and losses while visible over the method's sequence (metrics.h).
+// The temporal figures of the header over consecutive matched ok frames.
+void MeasureTemporal(const std::map<int, const GroundTruthRow*>& truth_by_frame,
+                     const std::map<int, const FrameResult*>& result_by_frame, MethodMetrics& m) {
+  constexpr double kMinMotionMm = 1;
+  std::vector<double> jitter_mm, lag_frames, axis_jitter_deg;
+  for (const auto& [frame, r] : result_by_frame) {
+    const auto previous = result_by_frame.find(frame - 1);
+    if (previous == result_by_frame.end() || !r->ok || !previous->second->ok) continue;
+    const FrameResult& p = *previous->second;
+    const auto truth = truth_by_frame.find(frame), truth_before = truth_by_frame.find(frame - 1);
+    if (truth == truth_by_frame.end() || truth_before == truth_by_frame.end()) continue;
+    const GroundTruthRow &g = *truth->second, &g_before = *truth_before->second;
+    if (r->center_in_left_mm && p.center_in_left_mm) {
+      const cv::Point3d e = *r->center_in_left_mm - g.center_in_left_mm;
+      const cv::Point3d e_before = *p.center_in_left_mm - g_before.center_in_left_mm;
+      jitter_mm.push_back(cv::norm(e - e_before));
+      const cv::Point3d v = g.center_in_left_mm - g_before.center_in_left_mm;
+      if (cv::norm(v) >= kMinMotionMm) lag_frames.push_back(-e.dot(v) / v.dot(v));
+    }
+    if (r->axis_in_left && p.axis_in_left) {
+      const cv::Vec3d turn = (*r->axis_in_left - *p.axis_in_left) -
+                             (g.axis_in_left - g_before.axis_in_left);
+      axis_jitter_deg.push_back(cv::norm(turn) * 180 / CV_PI);
+    }
+  }
+  if (!jitter_mm.empty()) m.jitter_mm = Rms(jitter_mm);
+  if (!lag_frames.empty()) m.lag_frames = Mean(lag_frames);
+  if (!axis_jitter_deg.empty()) m.axis_jitter_deg = Rms(axis_jitter_deg);
+}
+
 void FindReacquisitions(const std::map<int, const GroundTruthRow*>& truth_by_frame,
                         const std::map<int, const FrameResult*>& result_by_frame,
                         MethodMetrics& m) {
@@ -216,6 +246,7 @@ EvalReport Evaluate(const std::vector<GroundTruthRow>& ground_truth,
     }
     Summarize(errors[i], m);
     FindReacquisitions(truth_by_frame, result_by_frame[i], m);
+    MeasureTemporal(truth_by_frame, result_by_frame[i], m);
   }
   return report;
 }
@@ -259,6 +290,10 @@ std::string FormatTable(const EvalReport& report) {
   add("axis rms (deg)", [](const MethodMetrics& m) { return Fixed(m.rms_axis_deg); });
   add("axis median (deg)", [](const MethodMetrics& m) { return Fixed(m.median_axis_deg); });
   add("axis max (deg)", [](const MethodMetrics& m) { return Fixed(m.max_axis_deg); });
+  separate();
+  add("jitter (mm)", [](const MethodMetrics& m) { return Fixed(m.jitter_mm); });
+  add("lag (frames)", [](const MethodMetrics& m) { return Fixed(m.lag_frames); });
+  add("axis jitter (deg)", [](const MethodMetrics& m) { return Fixed(m.axis_jitter_deg); });
   separate();
   add("wrong box", [&](const MethodMetrics& m) { return count(m.wrong_box_frames.size()); });
   add("false ok", [&](const MethodMetrics& m) { return count(m.false_ok_frames.size()); });
@@ -337,6 +372,9 @@ nlohmann::json ToJson(const EvalReport& report) {
         {"rms_axis_deg", OrNull(m.rms_axis_deg)},
         {"median_axis_deg", OrNull(m.median_axis_deg)},
         {"max_axis_deg", OrNull(m.max_axis_deg)},
+        {"jitter_mm", OrNull(m.jitter_mm)},
+        {"lag_frames", OrNull(m.lag_frames)},
+        {"axis_jitter_deg", OrNull(m.axis_jitter_deg)},
         {"wrong_box", m.wrong_box_frames.size()},
         {"wrong_box_frames", m.wrong_box_frames},
         {"false_ok", m.false_ok_frames.size()},

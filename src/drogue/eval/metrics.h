@@ -24,6 +24,15 @@
 // ground-truth axis, atan2(|a x a_gt|, a . a_gt) (both point from the rim plane into the
 // drogue). ok_without_axis counts the matched ok frames that report no axis.
 //
+// Temporal behaviour (issue 6, for --filter kalman): over pairs of consecutive frames f-1, f
+// that are both matched ok frames with center_mm, with e = X - X_gt (mm),
+//   jitter_mm = RMS |e_f - e_{f-1}| (how much the error changes from frame to frame),
+//   lag_frames = mean of -(e_f . v) / |v|² over the pairs where the truth moved, v =
+//   X_gt(f) - X_gt(f-1), |v| >= 1 mm (0: no lag; 1: the estimate trails by one frame),
+// and, over the pairs that both carry an axis, axis_jitter_deg = RMS of the angle between
+// the frame-to-frame rotations of the result's and the true axis, |(a_f - a_{f-1}) -
+// (g_f - g_{f-1})| in degrees (small angles).
+//
 // Stage 1 (issues 4 and 6). A matched frame is found when its result is ok and its box_px
 // contains the ground-truth center_px (closed box: x <= u <= x + w, y <= v <= y + h).
 //   - wrong_box_frames: the matched ok frames that are not found (no box, or the box misses).
@@ -80,6 +89,8 @@ struct MethodMetrics {
   int frames_with_axis = 0;
   int ok_without_axis = 0;  // matched ok frames without an axis
   std::optional<double> rms_axis_deg, median_axis_deg, max_axis_deg;
+  // Temporal figures (above); absent without the pairs they need.
+  std::optional<double> jitter_mm, lag_frames, axis_jitter_deg;
   // Stage 1.
   std::vector<int> wrong_box_frames;  // matched ok frames whose box is absent or misses
   std::vector<int> false_ok_frames;   // ok results without ground truth

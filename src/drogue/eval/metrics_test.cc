@@ -219,6 +219,29 @@ TEST(Evaluate, MeasuresStageOneAndReacquisitionOverASequenceWithAGap) {
   EXPECT_NEAR(*m.rms_u_px, std::sqrt(0.25 * 5 / 6), kTolerance);  // unchanged by the above
 }
 
+// The truth moves 10 mm a frame in X and its axis turns by 0.01 rad a frame; the results
+// repeat the previous frame's truth (frame 0: its own) and keep the first axis. So the
+// estimate trails by one frame (lag 1), its error jumps from 0 to (-10, 0, 0) once (jitter
+// sqrt(100 / 3) over the 3 pairs), and the axis error turns by 2 sin(0.005) rad a frame.
+TEST(Evaluate, MeasuresTheLagAndJitterOfATrailingEstimate) {
+  constexpr double kTurnRad = 0.01;
+  std::vector<GroundTruthRow> truth;
+  std::vector<FrameResult> results;
+  for (int f = 0; f < 4; ++f) {
+    truth.push_back(Truth(f, 100, 100));
+    truth.back().axis_in_left = {std::sin(f * kTurnRad), 0, std::cos(f * kTurnRad)};
+  }
+  for (int f = 0; f < 4; ++f) {
+    results.push_back(Ok("m", truth[f], 0, 0));
+    results.back().center_in_left_mm = truth[std::max(f - 1, 0)].center_in_left_mm;
+    results.back().axis_in_left = truth[0].axis_in_left;
+  }
+  const MethodMetrics m = Evaluate(truth, results, {}).methods.at(0);
+  EXPECT_NEAR(*m.lag_frames, 1, kTolerance);
+  EXPECT_NEAR(*m.jitter_mm, std::sqrt(100.0 / 3), kTolerance);
+  EXPECT_NEAR(*m.axis_jitter_deg, 2 * std::sin(kTurnRad / 2) * 180 / CV_PI, kTolerance);
+}
+
 TEST(Evaluate, NeverFoundDrogueHasAnAppearanceWithoutDelayAndNoAxisFigures) {
   const std::vector<GroundTruthRow> truth = {Truth(0, 10, 10), Truth(1, 20, 10)};
   FrameResult no_box = Ok("m", truth[1], 0, 0);
