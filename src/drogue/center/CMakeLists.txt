@@ -17,3 +17,5 @@ drogue_add_test(center subpixel_edges SRCS subpixel_edges_test.cc DEPS drogue_ce
 drogue_add_test(center ellipse SRCS ellipse_test.cc DEPS drogue_center)
 drogue_add_test(center stereo_model SRCS stereo_model_test.cc DEPS drogue_center drogue_sim)
 drogue_add_test(center eq2_geometry SRCS eq2_geometry_test.cc DEPS drogue_center)
+drogue_add_test(center paper_center SRCS paper_center_test.cc DEPS drogue_center)
+drogue_add_test(center baselines SRCS baselines_test.cc DEPS drogue_center drogue_sim)

@@ -30,7 +30,7 @@ struct EllipseCenterOptions {
 
 // `ellipse`: the outermost strong edge on rays from the box center (the drogue's outline
 // against the background), an ellipse fitted to those points with outlier rejection, and
-// its center, in the raw left image.
+// its center, in the raw left image; outline_box_px is the fitted ellipse's bounding box.
 class EllipseCenterEstimator : public CenterEstimator {
  public:
   explicit EllipseCenterEstimator(const EllipseCenterOptions& options);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include <opencv2/imgproc.hpp>
 
@@ -30,17 +31,17 @@ std::vector<cv::Point2d> DepthMapProfile(const cv::Mat& depth_mm, Axis axis, int
   return samples;
 }
 
-// Stage-3 samples: matched points within `range_px` of the midline through `center`,
-// (position along the midline from the ROI corner, depth), px.
-std::vector<cv::Point2d> DenseMidlineSamples(const DepthMapResult& depth, Axis axis,
-                                             cv::Point2d center_rectified_px, int range_px) {
+// Stage-3 samples: points within `range_px` of the midline through `center_px`, (position
+// along the midline from `origin_px`, depth), px.
+std::vector<cv::Point2d> DenseMidlineSamples(const std::vector<cv::Point3d>& points_px_mm,
+                                             cv::Point origin_px, Axis axis,
+                                             cv::Point2d center_px, int range_px) {
   std::vector<cv::Point2d> samples;
-  for (const StereoPoint& p : depth.points) {
-    const cv::Point2d& q = p.left_rectified_px;
-    if (axis == Axis::kHorizontal && std::abs(q.y - center_rectified_px.y) <= range_px) {
-      samples.emplace_back(q.x - depth.origin_px.x, p.point_in_left_mm.z);
-    } else if (axis == Axis::kVertical && std::abs(q.x - center_rectified_px.x) <= range_px) {
-      samples.emplace_back(q.y - depth.origin_px.y, p.point_in_left_mm.z);
+  for (const cv::Point3d& p : points_px_mm) {
+    if (axis == Axis::kHorizontal && std::abs(p.y - center_px.y) <= range_px) {
+      samples.emplace_back(p.x - origin_px.x, p.z);
+    } else if (axis == Axis::kVertical && std::abs(p.x - center_px.x) <= range_px) {
+      samples.emplace_back(p.y - origin_px.y, p.z);
     }
   }
   return samples;
@@ -67,6 +68,86 @@ RingEdges SnapToImageEdges(const RingEdges& edges_px, const std::vector<Subpixel
 
 bool Ordered(const RingEdges& e) { return e.e1 < e.e2 && e.e2 < e.e3 && e.e3 < e.e4; }
 
+// One camera's side of the depth map: the map, the rectified pixel of its cell (0, 0)'s
+// corner, the points at their rectified pixels in this camera with their depth (x, y px;
+// Z mm), and the rectified ROI image with the rectified pixel of its (0, 0). The midlines
+// span the left ROI's size from the map's corner.
+struct View {
+  const cv::Mat& depth_mm;
+  cv::Point origin_px;
+  std::vector<cv::Point3d> points_px_mm;
+  const cv::Mat& image;
+  cv::Point image_origin_px;
+  cv::Size window_px;
+};
+
+// Stages 2 (and 3) on one view: the center in its rectified pixels, the midline fits in
+// `horizontal` and `vertical`; nullopt with `message` when a stage fails.
+std::optional<cv::Point2d> CenterOfView(const PaperCenterOptions& options, const View& view,
+                                        int grid_factor, MidlineFit& horizontal,
+                                        MidlineFit& vertical, std::string& message) {
+  const double g = grid_factor;
+  cv::Point2d center_rect;
+  for (Axis axis : {Axis::kHorizontal, Axis::kVertical}) {
+    MidlineFit& line = axis == Axis::kHorizontal ? horizontal : vertical;
+    const double origin = axis == Axis::kHorizontal ? view.origin_px.x : view.origin_px.y;
+    line.grid_factor = g;
+    line.profile_cells = DepthMapProfile(view.depth_mm, axis, options.band_cells);
+    line.fit = FitDoubleGaussian(options.fit, line.profile_cells);
+    if (!line.fit.success) {
+      message = std::string(axis == Axis::kHorizontal ? "horizontal" : "vertical") +
+                " midline: " + line.fit.message;
+      return std::nullopt;
+    }
+    line.edges_cells = RingEdgesFromFit(line.fit.model, options.edge_sigmas);
+    line.edges_px = {line.edges_cells.e1 * g, line.edges_cells.e2 * g, line.edges_cells.e3 * g,
+                     line.edges_cells.e4 * g};
+    const double center = WeightedCenter(options.weighting, line.edges_cells, origin, g);
+    line.center_px = center - origin;
+    (axis == Axis::kHorizontal ? center_rect.x : center_rect.y) = center;
+  }
+  auto finite = [&](cv::Point2d center) -> std::optional<cv::Point2d> {
+    if (std::isfinite(center.x) && std::isfinite(center.y)) return center;
+    message = "non-finite center";
+    return std::nullopt;
+  };
+  if (!options.stage3) return finite(center_rect);
+  // Stage 3: dense midline points through the stage-2 center, image-gradient edges (the
+  // midline sampled over the window, in the image's pixels; FindSubpixelEdges smooths it).
+  const cv::Point2d center_in_image = center_rect - cv::Point2d(view.image_origin_px);
+  const cv::Point2d corner_in_image = cv::Point2d(view.origin_px - view.image_origin_px);
+  cv::Point2d refined = center_rect;
+  for (Axis axis : {Axis::kHorizontal, Axis::kVertical}) {
+    const bool is_horizontal = axis == Axis::kHorizontal;
+    MidlineFit& line = is_horizontal ? horizontal : vertical;
+    const std::vector<cv::Point2d> dense =
+        DenseMidlineSamples(view.points_px_mm, view.origin_px, axis, center_rect,
+                            is_horizontal ? options.x_range_px : options.y_range_px);
+    const double split = g * (line.fit.model.mean1 + line.fit.model.mean2) / 2;
+    const std::optional<RingEdges> from_points = RingEdgesFromSamples(dense, split);
+    if (!from_points || !Ordered(*from_points)) {
+      message = std::string("stage 3: too few points on the ") +
+                (is_horizontal ? "horizontal" : "vertical") + " midline";
+      return std::nullopt;
+    }
+    const LineProfile profile =
+        is_horizontal
+            ? SampleLine(view.image, {corner_in_image.x, center_in_image.y},
+                         {corner_in_image.x + view.window_px.width - 1.0, center_in_image.y}, 1)
+            : SampleLine(view.image, {center_in_image.x, corner_in_image.y},
+                         {center_in_image.x, corner_in_image.y + view.window_px.height - 1.0}, 1);
+    const RingEdges snapped = SnapToImageEdges(
+        *from_points, FindSubpixelEdges(options.image_edges, profile), options.edge_search_px);
+    line.edges_px = Ordered(snapped) ? snapped : *from_points;
+    line.points_px = dense;
+    const double origin = is_horizontal ? view.origin_px.x : view.origin_px.y;
+    const double center = WeightedCenter(options.weighting, line.edges_px, origin, 1.0);
+    line.center_px = center - origin;
+    (is_horizontal ? refined.x : refined.y) = center;
+  }
+  return finite(refined);
+}
+
 }  // namespace
 
 void PaperCenterOptions::Check() const {
@@ -74,6 +155,7 @@ void PaperCenterOptions::Check() const {
   CheckInput(edge_sigmas > 0, "paper: edge_sigmas must be positive");
   CheckInput(x_range_px >= 0 && y_range_px >= 0, "paper: x_range_px, y_range_px must be >= 0");
   CheckInput(edge_search_px >= 0, "paper: edge_search_px must be non-negative");
+  CheckInput(max_row_disagreement_px >= 0, "paper: max_row_disagreement_px must be non-negative");
   fit.Check();
   image_edges.Check();
 }
@@ -102,64 +184,42 @@ CenterResult PaperCenterEstimator::Estimate(const CenterInput& input) const {
     result.message = "paper: no depth map: " + depth.message;
     return result;
   }
-  const double g = depth.grid_factor;
-  // Stage 2 on both midlines.
-  cv::Point2d center_rect;
-  for (Axis axis : {Axis::kHorizontal, Axis::kVertical}) {
-    MidlineFit& line = axis == Axis::kHorizontal ? result.horizontal : result.vertical;
-    const double origin = axis == Axis::kHorizontal ? depth.origin_px.x : depth.origin_px.y;
-    line.grid_factor = g;
-    line.profile_cells = DepthMapProfile(depth.depth_mm, axis, options_.band_cells);
-    line.fit = FitDoubleGaussian(options_.fit, line.profile_cells);
-    if (!line.fit.success) {
-      result.message = std::string("paper: ") +
-                       (axis == Axis::kHorizontal ? "horizontal" : "vertical") +
-                       " midline: " + line.fit.message;
-      return result;
-    }
-    line.edges_cells = RingEdgesFromFit(line.fit.model, options_.edge_sigmas);
-    line.edges_px = {line.edges_cells.e1 * g, line.edges_cells.e2 * g, line.edges_cells.e3 * g,
-                     line.edges_cells.e4 * g};
-    const double center = WeightedCenter(options_.weighting, line.edges_cells, origin, g);
-    line.center_px = center - origin;
-    (axis == Axis::kHorizontal ? center_rect.x : center_rect.y) = center;
+  std::vector<cv::Point3d> left_points, right_points;
+  for (const StereoPoint& p : depth.points) {
+    left_points.emplace_back(p.left_rectified_px.x, p.left_rectified_px.y, p.point_in_left_mm.z);
+    right_points.emplace_back(p.right_rectified_px.x, p.right_rectified_px.y,
+                              p.point_in_left_mm.z);
   }
-  if (options_.stage3) {
-    // Stage 3: dense midline points through the stage-2 center, image-gradient edges.
-    const cv::Mat& image = input.roi.left;  // FindSubpixelEdges smooths the profile itself
-    const cv::Point2d center_local = center_rect - cv::Point2d(depth.origin_px);
-    cv::Point2d refined = center_rect;
-    for (Axis axis : {Axis::kHorizontal, Axis::kVertical}) {
-      const bool horizontal = axis == Axis::kHorizontal;
-      MidlineFit& line = horizontal ? result.horizontal : result.vertical;
-      const std::vector<cv::Point2d> dense = DenseMidlineSamples(
-          depth, axis, center_rect, horizontal ? options_.x_range_px : options_.y_range_px);
-      const double split = g * (line.fit.model.mean1 + line.fit.model.mean2) / 2;
-      const std::optional<RingEdges> from_points = RingEdgesFromSamples(dense, split);
-      if (!from_points || !Ordered(*from_points)) {
-        result.message = std::string("paper: stage 3: too few points on the ") +
-                         (horizontal ? "horizontal" : "vertical") + " midline";
-        return result;
-      }
-      const LineProfile profile =
-          horizontal ? SampleLine(image, {0, center_local.y}, {image.cols - 1.0, center_local.y}, 1)
-                     : SampleLine(image, {center_local.x, 0}, {center_local.x, image.rows - 1.0}, 1);
-      const RingEdges snapped = SnapToImageEdges(
-          *from_points, FindSubpixelEdges(options_.image_edges, profile), options_.edge_search_px);
-      line.edges_px = Ordered(snapped) ? snapped : *from_points;
-      line.points_px = dense;
-      const double origin = horizontal ? depth.origin_px.x : depth.origin_px.y;
-      const double center = WeightedCenter(options_.weighting, line.edges_px, origin, 1.0);
-      line.center_px = center - origin;
-      (horizontal ? refined.x : refined.y) = center;
-    }
-    center_rect = refined;
-  }
-  if (!std::isfinite(center_rect.x) || !std::isfinite(center_rect.y)) {
-    result.message = "paper: non-finite center";
+  const cv::Size window = input.roi.left.size();
+  const View left{depth.depth_mm,      depth.origin_px, std::move(left_points),
+                  input.roi.left,      depth.origin_px, window};
+  const std::optional<cv::Point2d> left_center = CenterOfView(
+      options_, left, depth.grid_factor, result.horizontal, result.vertical, result.message);
+  if (!left_center) {
+    result.message = "paper: " + result.message;
     return result;
   }
-  result.center_px = RectifiedToRaw(input.rig, input.rect, Camera::kLeft, {center_rect})[0];
+  result.center_px = RectifiedToRaw(input.rig, input.rect, Camera::kLeft, {*left_center})[0];
+  result.success = true;
+  // The 3D point: the same procedure on the right view, the two centers triangulated.
+  const View right{depth.right_depth_mm,   depth.right_origin_px, std::move(right_points),
+                   input.roi.right,        input.roi.right_roi_rect_px.tl(), window};
+  MidlineFit right_horizontal, right_vertical;
+  std::string right_message;
+  const std::optional<cv::Point2d> right_center =
+      CenterOfView(options_, right, depth.grid_factor, right_horizontal, right_vertical,
+                   right_message);
+  if (!right_center) {
+    result.message = "paper: no 3D point: right image: " + right_message;
+  } else if (std::abs(left_center->y - right_center->y) > options_.max_row_disagreement_px) {
+    result.message = "paper: no 3D point: the left and right centers' rows disagree";
+  } else if (!(left_center->x - right_center->x > 0)) {
+    result.message = "paper: no 3D point: non-positive disparity";
+  } else {
+    result.center_in_left_mm = TriangulateRectified(
+        input.rect, {left_center->x, 0.5 * (left_center->y + right_center->y)},
+        left_center->x - right_center->x);
+  }
   // Confidence: how well the stage-2 double Gaussians explain their profiles.
   double confidence = 1;
   for (const MidlineFit* line : {&result.horizontal, &result.vertical}) {
@@ -167,7 +227,6 @@ CenterResult PaperCenterEstimator::Estimate(const CenterInput& input) const {
     confidence = std::min(confidence, std::clamp(1 - line->fit.rms_residual / peak, 0.0, 1.0));
   }
   result.confidence = confidence;
-  result.success = true;
   return result;
 }
 

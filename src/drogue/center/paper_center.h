@@ -23,6 +23,12 @@
 // - eq. 2 is then solved on these sub-pixel edges with grid factor 1 (px), its -1/+1/+2
 //   terms kept as printed.
 //
+// The 3D point (the paper triangulates what it finds in both images): the same stages run on
+// the right view of the depth map (the points at their right-image positions, depth_map.h)
+// and the right ROI image; the left and right centers (rectified) are triangulated at their
+// mean row when the rows agree within max_row_disagreement_px. center_px is the left
+// center's alone; a frame whose right view fails keeps it and has no center_in_left_mm.
+//
 // The weighting. Eq. 2 as printed puts the center nearer the thicker side of the ring.
 // kMirrored weights by the other side (nearer the thinner one), kMidpoint takes the middle
 // of the inner edges; the `offsets` scenario measures which one the geometry supports
@@ -49,6 +55,8 @@ struct PaperCenterOptions {
   int y_range_px = 9;                // stage 3: half-width of the vertical midline band, px
   double edge_search_px = 3;         // stage 3: farthest move of an edge onto the gradient, px
   SubpixelEdgeOptions image_edges;   // stage 3: gradient edges along the midlines
+  // 3D: left and right centers whose rows differ by more than this give no 3D point, px.
+  double max_row_disagreement_px = 3;
 
   void Check() const;
 };

@@ -260,22 +260,47 @@ cv::Point2d ProjectRectified(const Rectification& rect, const cv::Vec3d& origin_
   return {rect.focal_px * p[0] / p[2] + rect.cx_px, rect.focal_px * p[1] / p[2] + rect.cy_px};
 }
 
-// Worst distance of the fitted circle's image in one camera to that image's ellipse, px.
-double CircleToEllipsePx(const Rectification& rect, const CircleFit3d& circle,
-                         const cv::Vec3d& origin_rect_mm, const EllipseFitResult& ellipse_rect) {
+// `count` points evenly spaced on the circle, rectified left frame, mm.
+std::vector<cv::Vec3d> CirclePoints(const CircleFit3d& circle, int count) {
   const cv::Vec3d n = circle.normal_rect;
   const cv::Vec3d e1 =
       cv::normalize(n.cross(std::abs(n[0]) < 0.9 ? cv::Vec3d(1, 0, 0) : cv::Vec3d(0, 1, 0)));
   const cv::Vec3d e2 = n.cross(e1);
+  std::vector<cv::Vec3d> points;
+  for (int i = 0; i < count; ++i) {
+    const double a = 2 * CV_PI * i / count;
+    points.push_back(circle.center_rect_mm +
+                     circle.radius_mm * (std::cos(a) * e1 + std::sin(a) * e2));
+  }
+  return points;
+}
+
+// Worst distance of the fitted circle's image in one camera to that image's ellipse, px.
+double CircleToEllipsePx(const Rectification& rect, const CircleFit3d& circle,
+                         const cv::Vec3d& origin_rect_mm, const EllipseFitResult& ellipse_rect) {
   double worst = 0;
-  for (int i = 0; i < 36; ++i) {
-    const double a = 2 * CV_PI * i / 36;
-    const cv::Vec3d p =
-        circle.center_rect_mm + circle.radius_mm * (std::cos(a) * e1 + std::sin(a) * e2);
+  for (const cv::Vec3d& p : CirclePoints(circle, 36)) {
     worst =
         std::max(worst, SampsonDistance(ellipse_rect, ProjectRectified(rect, origin_rect_mm, p)));
   }
   return worst;
+}
+
+// The box of the circle's image in the raw left image: the extremes of 360 projected points
+// (off by at most r (1 - cos 0.5 deg), 0.01 px for a 250 px radius).
+cv::Rect2d RawLeftBoxOfCircle(const StereoRig& rig, const Rectification& rect,
+                              const CircleFit3d& circle) {
+  std::vector<cv::Point3d> points_in_left;
+  for (const cv::Vec3d& p : CirclePoints(circle, 360)) points_in_left.emplace_back(rect.R1.t() * p);
+  std::vector<cv::Point2d> image_px = ProjectToLeft(rig, points_in_left);
+  double x0 = image_px[0].x, y0 = image_px[0].y, x1 = x0, y1 = y0;
+  for (const cv::Point2d& p : image_px) {
+    x0 = std::min(x0, p.x);
+    y0 = std::min(y0, p.y);
+    x1 = std::max(x1, p.x);
+    y1 = std::max(y1, p.y);
+  }
+  return {x0, y0, x1 - x0, y1 - y0};
 }
 
 // A fit of one circle seen in both ROIs: ellipses in ROI pixels, the 3D circle.
@@ -363,6 +388,10 @@ void StereoModelOptions::Check() const {
              "stereo-model: need 0 < min_hole_radius_mm < max_hole_radius_mm");
   CheckInput(std::isfinite(max_outline_rms_px) && max_outline_rms_px > 0,
              "stereo-model: max_outline_rms_px must be positive");
+  CheckInput(std::isfinite(max_outline_axis_rms_px) && max_outline_axis_rms_px > 0,
+             "stereo-model: max_outline_axis_rms_px must be positive");
+  CheckInput(std::isfinite(max_hole_axis_sigma_deg) && max_hole_axis_sigma_deg > 0,
+             "stereo-model: max_hole_axis_sigma_deg must be positive");
   CheckInput(
       outline_min_radius_fraction > 0 && outline_max_radius_fraction > outline_min_radius_fraction,
       "stereo-model: need 0 < outline_min_radius_fraction < outline_max_radius_fraction");
@@ -458,16 +487,29 @@ CircleFit3d FitCircle3d(const Rectification& rect, const std::vector<cv::Point2d
   covariance_options.algorithm_type = ceres::DENSE_SVD;
   covariance_options.null_space_rank = -1;
   ceres::Covariance covariance(covariance_options);
-  const std::vector<std::pair<const double*, const double*>> center_block = {
-      {center.data(), center.data()}};
-  double c[9];
-  if (!covariance.Compute(center_block, &problem) ||
-      !covariance.GetCovarianceBlock(center.data(), center.data(), c)) {
+  const std::vector<std::pair<const double*, const double*>> blocks_wanted = {
+      {center.data(), center.data()}, {tilt.data(), tilt.data()}};
+  double c[9], t[4];
+  if (!covariance.Compute(blocks_wanted, &problem) ||
+      !covariance.GetCovarianceBlock(center.data(), center.data(), c) ||
+      !covariance.GetCovarianceBlock(tilt.data(), tilt.data(), t)) {
     out.message = "3D circle fit has no covariance";
     return out;
   }
   const double residual_variance = sum_squares / std::max(1, num_points - 6);
   out.center_covariance_mm2 = cv::Matx33d(c) * residual_variance;
+  // The normal n = v / |v|, v = (tilt_x, tilt_y, 1): dn = (I - n n^T) / |v| dv; its largest
+  // variance is the worst direction's squared angle.
+  const cv::Vec3d v(tilt[0], tilt[1], 1);
+  const cv::Matx33d projector = (cv::Matx33d::eye() - out.normal_rect * out.normal_rect.t()) *
+                                (1 / cv::norm(v));
+  const cv::Matx32d d_normal_d_tilt(projector(0, 0), projector(0, 1), projector(1, 0),
+                                    projector(1, 1), projector(2, 0), projector(2, 1));
+  const cv::Matx33d normal_covariance =
+      d_normal_d_tilt * cv::Matx22d(t) * d_normal_d_tilt.t() * residual_variance;
+  cv::Vec3d eigenvalues;
+  cv::eigen(normal_covariance, eigenvalues);
+  out.normal_sigma_deg = std::sqrt(std::max(0.0, eigenvalues[0])) * 180 / CV_PI;
   out.success = true;
   out.message = "ok";
   return out;
@@ -599,8 +641,11 @@ CenterResult StereoModelCenterEstimator::Estimate(const CenterInput& input) cons
   result.sigma_px = std::sqrt(0.5 * correlation * (covariance_px(0, 0) + covariance_px(1, 1)));
 
   // The axis: from the outline's 3D center to the hole's; the outline's right-image rays
-  // start at the left ROI center shifted by the ROI pair's best whole-ROI disparity.
-  cv::Vec3d axis_rect = circle.normal_rect;
+  // start at the left ROI center shifted by the ROI pair's best whole-ROI disparity. Without
+  // the outline, the hole's normal if it is well determined (the header's rule).
+  std::optional<cv::Vec3d> axis_rect;
+  if (std::sqrt(correlation) * circle.normal_sigma_deg <= options_.max_hole_axis_sigma_deg)
+    axis_rect = circle.normal_rect;
   const cv::Point2d left_roi_center((roi.left.cols - 1) / 2.0, (roi.left.rows - 1) / 2.0);
   ImageEllipse left_outline =
       FitOutlineEllipse(options_, roi.left, left_roi_center, roi.left.size());
@@ -627,12 +672,16 @@ CenterResult StereoModelCenterEstimator::Estimate(const CenterInput& input) cons
         const StereoCircle outline =
             FitStereoCircle(options_, rect, roi, std::move(left_outline), std::move(right_outline));
         if (outline.success && outline.circle.rms_px <= options_.max_outline_rms_px)
+          result.outline_box_px = RawLeftBoxOfCircle(input.rig, rect, outline.circle);
+        if (outline.success && outline.circle.rms_px <= options_.max_outline_axis_rms_px)
           axis_rect = cv::normalize(circle.center_rect_mm - outline.circle.center_rect_mm);
       }
     }
   }
-  if (axis_rect[2] < 0) axis_rect = -axis_rect;
-  result.axis_in_left = left_from_rect * axis_rect;
+  if (axis_rect) {
+    if ((*axis_rect)[2] < 0) axis_rect = -*axis_rect;
+    result.axis_in_left = left_from_rect * *axis_rect;
+  }
 
   result.edge_points_px = RectifiedToRaw(input.rig, rect, Camera::kLeft, left_points_px);
   result.confidence =

@@ -18,8 +18,19 @@
 //    and its residual is (|X - C| - r) f / Z_X, about pixels. The image of a circle's
 //    center is not its ellipse's center; the model has no such approximation.
 // The drogue's outline (the edge nearest to the ROI box's inscribed ellipse on rays from the
-// ROI center) gets the same
-// 3D circle fit; the axis is the direction from the outline's center to the hole's.
+// ROI center) gets the same 3D circle fit; the axis is the direction from the outline's
+// center to the hole's, and the box of the outline circle's image is outline_box_px.
+// The axis is reported only when it is known to a few degrees: from the outline when its
+// fit succeeds with an RMS residual of at most max_outline_axis_rms_px; otherwise from the
+// hole circle's normal only if that normal's predicted 1-sigma error (its covariance,
+// scaled like sigma_px for correlated edge points) is at most max_hole_axis_sigma_deg;
+// otherwise none. A 30 mm hole's normal is poorly fixed by perspective: unchecked, it was
+// 26 deg off on a frame of the hard suite, and its actual error is typically 3 times the
+// predicted sigma (hard suite: 1.1-4.8 times, 12-16 times on the two worst frames, whose
+// sigmas the bound rejects); the accepted normals there were within 2.4 deg. An outline fit
+// with a 1-2 px RMS is usually pulled by background edges, its center by several mm: axis
+// errors of 4-8 deg on the hard suite, which max_outline_axis_rms_px = 1 px leaves out
+// (axis RMS over the hard suite 2.2 -> 1.4 deg, max 7.9 -> 4.2 deg, 3 of 40 frames without).
 // Frames the model does not explain (no dark blob, too few edge points, large residuals,
 // left and right disagreeing) come out lost, not as a wrong center.
 #pragma once
@@ -75,8 +86,14 @@ struct StereoModelOptions {
   // Plausible hole radius, mm.
   double min_hole_radius_mm = 2;
   double max_hole_radius_mm = 150;
-  // The outline's 3D circle gives the axis only if its RMS residual is at most this, px.
+  // The outline's 3D circle gives the outline box only if its RMS residual is at most this,
+  // px ...
   double max_outline_rms_px = 2.0;
+  // ... and the axis only if at most this, px.
+  double max_outline_axis_rms_px = 1.0;
+  // Without the outline, the hole's normal is the axis only if its predicted 1-sigma error
+  // is at most this, degrees (3 sigma: 3 deg).
+  double max_hole_axis_sigma_deg = 1.0;
   // The outline is searched near the ellipse inscribed in the ROI scaled by this (the box
   // around the drogue plus the pipeline's compensation margin), ratio ...
   double outline_box_fraction = 0.92;
@@ -98,6 +115,9 @@ struct CircleFit3d {
   int num_inliers = 0;  // edge points kept (both images), count
   double rms_px = 0;    // of the inliers' unrobustified residuals, px
   cv::Matx33d center_covariance_mm2 = cv::Matx33d::zeros();  // scaled by the residual variance
+  // Predicted 1-sigma angle error of normal_rect in its worst direction (the same
+  // covariance), degrees.
+  double normal_sigma_deg = 0;
 };
 
 // Fits the circle of the header's step 3 to `left_px` and `right_px` (rectified pixels of
@@ -112,10 +132,12 @@ CircleFit3d FitCircle3d(const Rectification& rect, const std::vector<cv::Point2d
 
 // `stereo-model`. center_px is the hole circle's center projected into the raw left image
 // (ProjectToLeft); center_in_left_mm that center; axis_in_left from the outline's center to
-// the hole's (or, if the outline fit fails, the hole's normal, away from the camera);
-// sigma_px from the covariance of the center propagated through the projection;
-// confidence from the inlier share and the residual RMS; edge_points_px the hole's left
-// edge points, raw left pixels.
+// the hole's, or the hole's normal, or none (the rule in the header's comment), away from
+// the camera; sigma_px from the covariance of the center propagated through the
+// projection; confidence from the inlier share and the residual RMS; edge_points_px the
+// hole's left edge points, raw left pixels; outline_box_px the box of the outline circle's
+// image in the raw left image (the extremes of its projected points, as the simulator's
+// ProjectDrogueBoxes) when its RMS residual is at most max_outline_rms_px.
 class StereoModelCenterEstimator : public CenterEstimator {
  public:
   explicit StereoModelCenterEstimator(const StereoModelOptions& options);

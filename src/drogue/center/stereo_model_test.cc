@@ -21,6 +21,11 @@ constexpr double kAxisToleranceDeg = 1.0;
 // edge vanishes there and nearby background edges bend the outline fit (3.8 deg measured);
 // a known limit of the axis, not of the center.
 constexpr double kOffAxisAxisToleranceDeg = 5.0;
+// The outline circle's edge points sit on the rim annulus' boundary with the background to
+// the blur of the rectification, and its box's sides are extremes of the fitted circle's
+// image (0.12 px off at worst on these renders); a background edge next to the outline can
+// pull a side by more.
+constexpr double kOutlineBoxTolerancePx = 1.0;
 // The `paper` scenario's sensor (blur 0.5 px, read noise 1.5, shot noise 0.04): ~0.05 px of
 // noise from ~150 edge points; the bound leaves 3 sigma.
 constexpr double kNoisyTolerancePx = 0.15;
@@ -84,6 +89,60 @@ TEST(StereoModelCenter, RecoversTheCouplingOfAFrontalNoiseFreeRender) {
 
 TEST(StereoModelCenter, RecoversTheCouplingFarOffAxisDespiteTheParallaxToTheRim) {
   ExpectNoiseFreeAnswer(Render(FacingPose({400, 0, 2000}), false), kOffAxisAxisToleranceDeg);
+}
+
+void ExpectOutlineBox(const Frame& f) {
+  ASSERT_TRUE(f.roi.success) << f.roi.message;
+  const CenterResult r = StereoModelCenterEstimator(StereoModelOptions{}).Estimate(f.Input());
+  ASSERT_TRUE(r.success) << r.message;
+  ASSERT_TRUE(r.outline_box_px);
+  const cv::Rect2d& truth = f.stereo.box_left_px;  // sim ProjectDrogueBoxes
+  EXPECT_NEAR(r.outline_box_px->x, truth.x, kOutlineBoxTolerancePx);
+  EXPECT_NEAR(r.outline_box_px->y, truth.y, kOutlineBoxTolerancePx);
+  EXPECT_NEAR(r.outline_box_px->br().x, truth.br().x, kOutlineBoxTolerancePx);
+  EXPECT_NEAR(r.outline_box_px->br().y, truth.br().y, kOutlineBoxTolerancePx);
+}
+
+TEST(StereoModelCenter, MeasuresTheOutlineBoxOfAFrontalRender) {
+  ExpectOutlineBox(Render(FacingPose({0, 0, 2000}), false));
+}
+
+TEST(StereoModelCenter, MeasuresTheOutlineBoxOfANoisyTiltedRender) {
+  ExpectOutlineBox(Render(FacingPose({-150, 250, 1900}, 8, -5, 20), true));
+}
+
+// Without the outline (its RMS bounds set below any fit), the axis is the hole's normal only
+// when that is well determined, else none; the center is unaffected.
+StereoModelOptions WithoutOutline(double max_hole_axis_sigma_deg) {
+  StereoModelOptions options;
+  options.max_outline_rms_px = 1e-9;
+  options.max_outline_axis_rms_px = 1e-9;
+  options.max_hole_axis_sigma_deg = max_hole_axis_sigma_deg;
+  return options;
+}
+
+TEST(StereoModelCenter, ReportsNoAxisWithoutTheOutlineWhenTheHoleNormalIsUncertain) {
+  const Frame f = Render(FacingPose({-150, 250, 1900}, 8, -5, 20), true);
+  ASSERT_TRUE(f.roi.success) << f.roi.message;
+  const CenterResult r = StereoModelCenterEstimator(WithoutOutline(1e-6)).Estimate(f.Input());
+  ASSERT_TRUE(r.success) << r.message;
+  EXPECT_FALSE(r.axis_in_left);
+  EXPECT_FALSE(r.outline_box_px);
+  EXPECT_NEAR(r.center_px.x, f.stereo.ground_truth->center_px.x, kNoisyTolerancePx);
+  EXPECT_NEAR(r.center_px.y, f.stereo.ground_truth->center_px.y, kNoisyTolerancePx);
+}
+
+TEST(StereoModelCenter, FallsBackToAWellDeterminedHoleNormalForTheAxis) {
+  // Noise-free: the hole's edge points fit the circle to ~0.01 px, so its normal's sigma is
+  // far below the default bound and the normal is the true axis.
+  const Frame f = Render(FacingPose({0, 0, 2000}, 10, 0, 0), false);
+  ASSERT_TRUE(f.roi.success) << f.roi.message;
+  const CenterResult r =
+      StereoModelCenterEstimator(WithoutOutline(StereoModelOptions{}.max_hole_axis_sigma_deg))
+          .Estimate(f.Input());
+  ASSERT_TRUE(r.success) << r.message;
+  ASSERT_TRUE(r.axis_in_left);
+  EXPECT_LT(AngleDeg(*r.axis_in_left, f.stereo.ground_truth->axis_in_left), kAxisToleranceDeg);
 }
 
 TEST(StereoModelCenter, StaysWithinTheNoiseBoundOnANoisyTiltedRender) {

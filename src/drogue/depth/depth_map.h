@@ -6,6 +6,11 @@
 // Depth-map cell (i, j) covers the rectified left pixels x in [x0 + j*g, x0 + (j+1)*g),
 // y in [y0 + i*g, y0 + (i+1)*g), where (x0, y0) is the ROI's upper-left pixel and g the grid
 // factor (the paper's map is at half resolution, g = 2, which is the "x 2" of its eq. 2).
+//
+// The same points are also rasterized at their right-image positions into a right depth map
+// of the same size, over the left ROI's window shifted left by the points' median disparity
+// (rounded to a pixel): the drogue's region of the right image, so that a method can run on
+// both images and triangulate what it finds (the paper's 3D point).
 #pragma once
 
 #include <string>
@@ -25,7 +30,8 @@ struct RectifiedMatch {
 
 struct StereoPoint {
   cv::Point2d left_rectified_px;
-  double disparity_px = 0;
+  cv::Point2d right_rectified_px;
+  double disparity_px = 0;  // left x - right x
   cv::Point3d point_in_left_mm;
 };
 
@@ -43,6 +49,9 @@ struct DepthMapResult {
   std::vector<StereoPoint> points;  // the gated points inside the segmentation mask
   cv::Mat depth_mm;                 // CV_64FC1, cells, 0 = no point
   cv::Point origin_px;              // rectified left pixel of cell (0, 0)'s corner
+  cv::Mat right_depth_mm;           // CV_64FC1, depth_mm's size: the points at their right
+                                    // positions (those outside its window are left out)
+  cv::Point right_origin_px;        // rectified right pixel of its cell (0, 0)'s corner
   int grid_factor = 2;
   double drogue_depth_mm = 0;       // center of the kept depth window, mm
   int num_matches = 0;              // input

@@ -1,5 +1,6 @@
 #include "drogue/depth/depth_map.h"
 
+#include <cmath>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -42,6 +43,29 @@ TEST(DepthMap, KeepsTheDroguesDepthAndDropsTheBackground) {
   double max_depth = 0;
   cv::minMaxLoc(depth.depth_mm, nullptr, &max_depth);
   EXPECT_LT(max_depth, 2100.0);
+}
+
+TEST(DepthMap, RightMapHoldsThePointsAtTheirRightPositionsOverTheShiftedWindow) {
+  const Rectification rect = ComputeRectification(PaperRig());
+  const cv::Rect roi(900, 700, 101, 80);
+  const DepthMapResult depth =
+      BuildDepthMap(DepthMapOptions{}, rect, roi, cv::Mat(), MatchesOfPlaneAndBackground(rect, roi));
+  ASSERT_TRUE(depth.success) << depth.message;
+  // All kept points are on the plane: their median disparity is the plane's.
+  const int shift = static_cast<int>(std::lround(rect.DisparityAtDepth(2000)));
+  EXPECT_EQ(depth.right_origin_px, depth.origin_px - cv::Point(shift, 0));
+  EXPECT_EQ(depth.right_depth_mm.size(), depth.depth_mm.size());
+  int right_points = 0;
+  for (const StereoPoint& p : depth.points) {
+    EXPECT_NEAR(p.left_rectified_px.x - p.right_rectified_px.x, p.disparity_px, 1e-9);
+    const cv::Point local(static_cast<int>(std::lround(p.right_rectified_px.x)) - depth.right_origin_px.x,
+                          static_cast<int>(std::lround(p.right_rectified_px.y)) - depth.right_origin_px.y);
+    if (local.x < 0 || local.x >= roi.width + 1) continue;  // the window is 51 cells of 2 px
+    ++right_points;
+    EXPECT_NEAR(depth.right_depth_mm.at<double>(local.y / 2, local.x / 2), p.point_in_left_mm.z, 1.0);
+  }
+  // The shift rounds the disparity: at most the points of one column of the window drop out.
+  EXPECT_GT(right_points, 190);
 }
 
 TEST(DepthMap, MatchesOutsideTheMaskGetNoDepth) {
