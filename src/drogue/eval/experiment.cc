@@ -309,6 +309,7 @@ ExperimentResult RunExperiment(const ExperimentOptions& options,
            {"rms_radial_px", bin.rms_radial_px ? nlohmann::json(*bin.rms_radial_px) : nullptr}});
     }
     entry["run_s"] = run_s[m];
+    entry["detector_runs"] = summaries[m].second.detections;
     for (const auto& [name, timing] : summaries[m].second.timing) {
       entry["timing_ms"][name] = {{"median", timing.median_ms}, {"p95", timing.p95_ms}};
     }
@@ -337,6 +338,27 @@ std::string FormatTable1(const ExperimentResult& result) {
                   "-", "100", "-", "-", "-"});
   return "Table 1: RMS of the center point error (" + std::to_string(result.frames) +
          " frames)\n" + FormatRows(rows);
+}
+
+std::string FormatStageOneTable(const ExperimentResult& result) {
+  std::vector<std::vector<std::string>> rows = {
+      {"method", "ok", "lost", "false ok", "wrong box", "appearances", "acquire delay mean",
+       "acquire delay max", "losses", "reacquire delay max", "detector runs"}};
+  const auto whole = [](const std::optional<int>& n) { return n ? std::to_string(*n) : "-"; };
+  for (const MethodMetrics& m : result.report.methods) {
+    std::string runs = "-";
+    for (const nlohmann::json& entry : result.json.at("methods")) {
+      if (entry["method"] == m.method) runs = std::to_string(entry.value("detector_runs", 0));
+    }
+    rows.push_back({m.method, std::to_string(m.ok), std::to_string(m.lost),
+                    std::to_string(m.false_ok_frames.size()),
+                    std::to_string(m.wrong_box_frames.size()), std::to_string(m.appearances.size()),
+                    Cell(m.mean_appearance_delay_frames, "%.1f"),
+                    whole(m.max_appearance_delay_frames),
+                    std::to_string(m.losses_while_visible.size()), whole(m.max_loss_delay_frames),
+                    runs});
+  }
+  return "Stage 1 (frames; delays in frames, \"-\": no such event)\n" + FormatRows(rows);
 }
 
 std::string FormatDisplacementTable(const ExperimentResult& result) {

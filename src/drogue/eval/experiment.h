@@ -95,6 +95,11 @@ std::vector<MethodDisplacement> ErrorByDisplacement(const std::vector<GroundTrut
 // horizontal RMS = RMS of the u error, px; frames; lost; wrong box and axis RMS, deg, as in
 // eval/metrics.h), then the paper's published row.
 std::string FormatTable1(const ExperimentResult& result);
+
+// Stage 1 per method (eval/metrics.h definitions): ok and lost frames, ok frames without
+// ground truth (false ok), wrong boxes, appearances with the mean and max acquisition delay,
+// losses while visible with the max reacquisition delay (frames), and detector runs.
+std::string FormatStageOneTable(const ExperimentResult& result);
 // Radial RMS (px) per displacement bin: one row per bin, one column per method.
 std::string FormatDisplacementTable(const ExperimentResult& result);
 
