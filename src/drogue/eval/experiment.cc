@@ -213,6 +213,26 @@ std::vector<MethodDisplacement> ErrorByDisplacement(const std::vector<GroundTrut
   return out;
 }
 
+// Per method: of the frames whose drogue lies wholly inside both images and whose result
+// carries a box, how many boxes (the compensated ROI) contain the whole projected outline
+// (section 3.2: compensation is there so that the ROI covers the drogue). {covered, frames}.
+std::pair<int, int> RoiCoverage(const Scenario& scenario, const std::vector<FrameResult>& results,
+                                const std::string& method) {
+  int covered = 0, frames = 0;
+  std::set<int> seen;
+  for (const FrameResult& r : results) {
+    if (r.method != method || !r.box_px || !seen.insert(r.frame).second) continue;
+    if (r.frame >= static_cast<int>(scenario.frames.size())) continue;
+    const ScenarioFrame& f = scenario.frames[r.frame];
+    if (!f.drogue_visible) continue;
+    const DrogueBoxes boxes = ProjectDrogueBoxes(scenario.rig, scenario.model, f.pose);
+    if (!boxes.inside_images) continue;
+    ++frames;
+    covered += (*r.box_px & boxes.left_px) == boxes.left_px;
+  }
+  return {covered, frames};
+}
+
 ExperimentResult RunExperiment(const ExperimentOptions& options,
                                const ExperimentProgress& progress) {
   options.Check();
@@ -310,6 +330,8 @@ ExperimentResult RunExperiment(const ExperimentOptions& options,
     }
     entry["run_s"] = run_s[m];
     entry["detector_runs"] = summaries[m].second.detections;
+    const auto [covered, roi_frames] = RoiCoverage(scenario, results, options.methods[m]);
+    entry["roi_covers_drogue"] = {{"covered", covered}, {"frames", roi_frames}};
     for (const auto& [name, timing] : summaries[m].second.timing) {
       entry["timing_ms"][name] = {{"median", timing.median_ms}, {"p95", timing.p95_ms}};
     }
@@ -343,12 +365,15 @@ std::string FormatTable1(const ExperimentResult& result) {
 std::string FormatStageOneTable(const ExperimentResult& result) {
   std::vector<std::vector<std::string>> rows = {
       {"method", "ok", "lost", "false ok", "wrong box", "appearances", "acquire delay mean",
-       "acquire delay max", "losses", "reacquire delay max", "detector runs"}};
+       "acquire delay max", "losses", "reacquire delay max", "detector runs", "ROI covers"}};
   const auto whole = [](const std::optional<int>& n) { return n ? std::to_string(*n) : "-"; };
   for (const MethodMetrics& m : result.report.methods) {
-    std::string runs = "-";
+    std::string runs = "-", covers = "-";
     for (const nlohmann::json& entry : result.json.at("methods")) {
-      if (entry["method"] == m.method) runs = std::to_string(entry.value("detector_runs", 0));
+      if (entry["method"] != m.method) continue;
+      runs = std::to_string(entry.value("detector_runs", 0));
+      const nlohmann::json& c = entry["roi_covers_drogue"];
+      covers = std::to_string(c["covered"].get<int>()) + "/" + std::to_string(c["frames"].get<int>());
     }
     rows.push_back({m.method, std::to_string(m.ok), std::to_string(m.lost),
                     std::to_string(m.false_ok_frames.size()),
@@ -356,7 +381,7 @@ std::string FormatStageOneTable(const ExperimentResult& result) {
                     Cell(m.mean_appearance_delay_frames, "%.1f"),
                     whole(m.max_appearance_delay_frames),
                     std::to_string(m.losses_while_visible.size()), whole(m.max_loss_delay_frames),
-                    runs});
+                    runs, covers});
   }
   return "Stage 1 (frames; delays in frames, \"-\": no such event)\n" + FormatRows(rows);
 }

@@ -98,7 +98,9 @@ std::string FormatTable1(const ExperimentResult& result);
 
 // Stage 1 per method (eval/metrics.h definitions): ok and lost frames, ok frames without
 // ground truth (false ok), wrong boxes, appearances with the mean and max acquisition delay,
-// losses while visible with the max reacquisition delay (frames), and detector runs.
+// losses while visible with the max reacquisition delay (frames), detector runs, and how
+// often the compensated ROI box contains the whole projected drogue outline ("covered/frames"
+// over the frames with a box whose drogue lies wholly inside both images).
 std::string FormatStageOneTable(const ExperimentResult& result);
 // Radial RMS (px) per displacement bin: one row per bin, one column per method.
 std::string FormatDisplacementTable(const ExperimentResult& result);
