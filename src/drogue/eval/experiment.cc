@@ -293,10 +293,6 @@ ExperimentResult RunExperiment(const ExperimentOptions& options,
         WriteFigures(options, dataset, results, rig_axis_mm, result.notes);
     result.plots.insert(result.plots.end(), figures.begin(), figures.end());
   }
-  if (options.suite == "hard") {
-    result.notes.push_back("the simulator has no partial occlusion by the probe: the hard "
-                           "suite varies attitude, distance, noise, blur and light only");
-  }
   if (options.box_from_groundtruth) {
     result.notes.push_back("stage 1 (detection + tracking) replaced by the ground-truth box");
   }

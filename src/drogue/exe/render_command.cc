@@ -93,8 +93,15 @@ void AddRenderCommand(CLI::App& app) {
       "Render a simulated stereo scenario (ray-cast drogue, photo background, sensor noise) "
       "into a dataset directory: OUT/calib.yaml, OUT/left/NNNNNN.png, OUT/right/NNNNNN.png, "
       "OUT/groundtruth.csv (frame,u,v,X,Y,Z,ax,ay,az: the coupling center in raw left "
-      "pixels and in the left frame, mm, and the drogue axis). Prints a one-line JSON "
-      "summary on stdout, progress on stderr.");
+      "pixels and in the left frame, mm, and the drogue axis; a frame has a row only when "
+      "that center projects inside the left image). Named scenarios: the paper's sweeps "
+      "(paper, paper-horizontal, paper-vertical, offsets), hard (random attitude, 1.5-4 m, "
+      "noise, light), sequence (smooth approach), and for stage 1: enter-leave (the drogue "
+      "leaves and re-enters the view), fast (30-60 px/frame), scale (4 m to 1.5 m and back), "
+      "attitude (yaw and pitch swings to +-15 deg), occlusion (the refueling probe closes in "
+      "and covers the coupling); negatives (no drogue); smoke (2 frames). Each is described "
+      "in src/drogue/sim/scenario.h. Prints a one-line JSON summary on stdout, progress on "
+      "stderr.");
   std::string names;
   for (const std::string& n : NamedScenarioNames()) names += (names.empty() ? "" : ", ") + n;
   auto* scenario = cmd->add_option("--scenario", args->scenario, "Named scenario: " + names);
