@@ -208,6 +208,7 @@ SequenceSummary RunSequence(const SequenceOptions& options, FrameSource& source,
       }
       for (const auto& [stage, ms] : result.timing_ms) record(stage, ms);
     }
+    if (filter) result.method = options.locate.method + "+kalman";  // told apart in eval
     writer.Write(result);
     ++summary.frames;
     if (!result.ok) ++summary.lost;

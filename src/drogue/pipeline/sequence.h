@@ -78,7 +78,8 @@ struct SequenceOptions {
   bool box_from_groundtruth = false;
   double groundtruth_outline_diameter_mm = 240;  // of that box's circle, mm
   double groundtruth_depth_mm = 120;             // rim plane to center, mm
-  // Constant-velocity Kalman filter on the 3D center and axis (methods that give 3D).
+  // Constant-velocity Kalman filter on the 3D center and axis (methods that give 3D); the
+  // results' method is then "<method>+kalman".
   bool filter = false;
   TemporalFilterOptions filter_options;
 
