@@ -27,13 +27,17 @@ namespace {
 
 // Everything the stages need, computed once: frame 1 of the `smoke` scenario (the drogue at
 // 1950 mm, 120 mm left of and 90 mm below the rig axis) and the paper method's
-// intermediate results.
+// intermediate results (matches, depth map: every center method can run on them).
 struct Fixture {
   Scenario scenario = MakeNamedScenario("smoke");
   StereoFrame frame = RenderScenarioFrame(scenario, 1);
   const StereoRig& rig = scenario.rig;
   Rectification rect = ComputeRectification(rig);
-  LocateOptions options;
+  LocateOptions options = [] {
+    LocateOptions o;
+    o.method = "paper";
+    return o;
+  }();
   Locator locator{options, rig};
   cv::Rect2d box_px = GroundTruthBox(rig, *frame.ground_truth);
   LocateResult located = locator.Locate(frame.left, frame.right, box_px);
@@ -251,9 +255,13 @@ void BM_Locate(benchmark::State& state, const std::string& method) {
   state.SetLabel(StageLabel(located));
 }
 
-// Tracking mode, end to end: the KCF update on the reduced image, then Locate on its box.
-void BM_TrackingFrame(benchmark::State& state) {
+// Tracking mode, end to end: the KCF update on the reduced image, then Locate with the given
+// method on its box.
+void BM_TrackingFrame(benchmark::State& state, const std::string& method) {
   const Fixture& f = Get();
+  LocateOptions options;
+  options.method = method;
+  const Locator locator(options, f.rig);
   DrogueTracker tracker{TrackerOptions()};
   tracker.Init(f.frame.left, f.box_px);
   bool success = true;
@@ -264,11 +272,10 @@ void BM_TrackingFrame(benchmark::State& state) {
       success = false;
       continue;
     }
-    success &= f.locator.Locate(f.frame.left, f.frame.right, tracker.box_full_px()).success;
+    success &= locator.Locate(f.frame.left, f.frame.right, tracker.box_full_px()).success;
   }
   if (!success) state.SkipWithError("tracking or locating failed");
 }
-BENCHMARK(BM_TrackingFrame)->Unit(benchmark::kMillisecond);
 
 cv::Ptr<cv::StereoSGBM> MakeSgbm(const Fixture& f) {
   constexpr int kBlock = 5;
@@ -305,8 +312,11 @@ int main(int argc, char** argv) {
     benchmark::RegisterBenchmark(("BM_Center/" + method).c_str(), drogue::BM_Center, method)
         ->Unit(benchmark::kMillisecond);
   }
-  for (const std::string method : {"box", "paper"}) {
+  for (const std::string method : {"box", "paper", "stereo-model"}) {
     benchmark::RegisterBenchmark(("BM_Locate/" + method).c_str(), drogue::BM_Locate, method)
+        ->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark(("BM_TrackingFrame/" + method).c_str(), drogue::BM_TrackingFrame,
+                                 method)
         ->Unit(benchmark::kMillisecond);
   }
   benchmark::Initialize(&argc, argv);

@@ -38,13 +38,23 @@ struct DarkBlob {
   double contrast = 0;
 };
 
+// `image` reduced by the integer `factor` (the mean of each whole factor x factor block; the
+// partial blocks of the last rows and columns are dropped, which keeps OpenCV's fast integer
+// area path): reduced pixel i covers full pixels [i f, (i + 1) f), its center at
+// (i + 0.5) f - 0.5.
+cv::Mat Reduce(const cv::Mat& image, int factor) {
+  const cv::Size size(image.cols / factor, image.rows / factor);
+  cv::Mat reduced;
+  cv::resize(image(cv::Rect(0, 0, size.width * factor, size.height * factor)), reduced, size, 0, 0,
+             cv::INTER_AREA);
+  return reduced;
+}
+
 std::vector<DarkBlob> FindDarkBlobs(const StereoModelOptions& options, const cv::Mat& roi) {
   const double sigma_px = options.blob_blur_fraction * std::min(roi.cols, roi.rows);
   const int reduction = std::max(1, static_cast<int>(sigma_px / 2));
   cv::Mat reduced, center, surround;
-  cv::resize(roi, reduced, cv::Size(roi.cols / reduction, roi.rows / reduction), 0, 0,
-             cv::INTER_AREA);
-  reduced.convertTo(reduced, CV_32F);
+  Reduce(roi, reduction).convertTo(reduced, CV_32F);
   const double sigma = std::max(0.5, sigma_px / reduction);
   cv::GaussianBlur(reduced, center, cv::Size(), sigma);
   cv::GaussianBlur(reduced, surround, cv::Size(), 3 * sigma);
@@ -221,6 +231,35 @@ std::optional<RowMatch> MatchAlongRows(const cv::Mat& patch, const cv::Mat& sear
     if (curvature < 0) offset = 0.5 * (a - c) / curvature;
   }
   return RowMatch{first_px + best.x + offset, best_score};
+}
+
+// MatchAlongRows coarse to fine: the whole range with both images reduced by 2, then a few
+// columns around that at full resolution; the whole range at full resolution when the fine
+// peak is at the window's edge (the coarse peak was elsewhere) or the patch is small.
+std::optional<RowMatch> MatchAlongRowsCoarseToFine(const cv::Mat& patch, const cv::Mat& search,
+                                                   int first_px, int last_px) {
+  constexpr int kMinCoarsePatchPx = 13;
+  constexpr int kFineHalfWidthPx = 3;
+  if (patch.cols < kMinCoarsePatchPx || patch.rows < kMinCoarsePatchPx)
+    return MatchAlongRows(patch, search, first_px, last_px);
+  // Full-resolution offset of the reduced template's center from the patch's, px.
+  const cv::Mat reduced_patch = Reduce(patch, 2);
+  const double offset_px = patch.cols / 2 - (2 * (reduced_patch.cols / 2) + 0.5);
+  const std::optional<RowMatch> coarse = MatchAlongRows(
+      reduced_patch, Reduce(search.rowRange(0, patch.rows), 2),
+      static_cast<int>(std::floor((first_px - offset_px - 0.5) / 2)),
+      static_cast<int>(std::ceil((last_px - offset_px - 0.5) / 2)));
+  if (coarse) {
+    const int guess = static_cast<int>(std::lround(2 * coarse->column_px + 0.5 + offset_px));
+    const int first = std::max(first_px, guess - kFineHalfWidthPx);
+    const int last = std::min(last_px, guess + kFineHalfWidthPx);
+    const std::optional<RowMatch> fine = MatchAlongRows(patch, search, first, last);
+    if (fine && (fine->column_px > first + 0.5 || first == first_px) &&
+        (fine->column_px < last - 0.5 || last == last_px)) {
+      return fine;
+    }
+  }
+  return MatchAlongRows(patch, search, first_px, last_px);
 }
 
 // Residual of one edge point for the circle (center C, plane normal (tilt_x, tilt_y, 1),
@@ -576,7 +615,7 @@ CenterResult StereoModelCenterEstimator::Estimate(const CenterInput& input) cons
   }
   // Right ROI column of a left ROI column at disparity d: x + left_offset.x - d - right_offset.x.
   const double shift_px = left_offset.x - right_offset.x;
-  const std::optional<RowMatch> match = MatchAlongRows(
+  const std::optional<RowMatch> match = MatchAlongRowsCoarseToFine(
       roi.left(patch_rect), roi.right.rowRange(patch_rect.y, patch_rect.y + patch_rect.height),
       static_cast<int>(std::floor(patch_center.x + shift_px - roi.max_disparity_px)),
       static_cast<int>(std::ceil(patch_center.x + shift_px - roi.min_disparity_px)));
@@ -651,10 +690,8 @@ CenterResult StereoModelCenterEstimator::Estimate(const CenterInput& input) cons
       FitOutlineEllipse(options_, roi.left, left_roi_center, roi.left.size());
   if (left_outline.success) {
     constexpr int kReduction = 8;
-    cv::Mat left_small, right_small;
-    cv::resize(roi.left, left_small, roi.left.size() / kReduction, 0, 0, cv::INTER_AREA);
-    cv::resize(roi.right, right_small, cv::Size(roi.right.cols / kReduction, left_small.rows), 0, 0,
-               cv::INTER_AREA);
+    const cv::Mat left_small = Reduce(roi.left, kReduction),
+                  right_small = Reduce(roi.right, kReduction);  // the same rows
     // Template center column (integer, as MatchAlongRows takes it) and its search range.
     const int template_center = left_small.cols / 2;
     const std::optional<RowMatch> outline_match = MatchAlongRows(

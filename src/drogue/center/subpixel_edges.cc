@@ -8,6 +8,12 @@
 namespace drogue {
 namespace {
 
+// CheckInput without building the message string unless the check fails: these functions
+// run a few hundred times per frame.
+void Require(bool condition, const char* message) {
+  if (!condition) throw InputError(message);
+}
+
 double PixelAt(const cv::Mat& gray, int x, int y) {
   x = std::clamp(x, 0, gray.cols - 1);
   y = std::clamp(y, 0, gray.rows - 1);
@@ -19,9 +25,17 @@ double PixelAt(const cv::Mat& gray, int x, int y) {
 }
 
 double Bilinear(const cv::Mat& gray, cv::Point2d p) {
-  const int x0 = static_cast<int>(std::floor(p.x));
-  const int y0 = static_cast<int>(std::floor(p.y));
+  // Truncation is the floor for non-negative coordinates, and much cheaper.
+  const int x0 = p.x >= 0 ? static_cast<int>(p.x) : static_cast<int>(std::floor(p.x));
+  const int y0 = p.y >= 0 ? static_cast<int>(p.y) : static_cast<int>(std::floor(p.y));
   const double fx = p.x - x0, fy = p.y - y0;
+  // The common case, 8-bit and all four pixels inside: direct reads, the same arithmetic.
+  if (gray.depth() == CV_8U && x0 >= 0 && y0 >= 0 && x0 + 1 < gray.cols && y0 + 1 < gray.rows) {
+    const uchar* row0 = gray.ptr<uchar>(y0) + x0;
+    const uchar* row1 = gray.ptr<uchar>(y0 + 1) + x0;
+    return (1 - fy) * ((1 - fx) * row0[0] + fx * row0[1]) +
+           fy * ((1 - fx) * row1[0] + fx * row1[1]);
+  }
   return (1 - fy) * ((1 - fx) * PixelAt(gray, x0, y0) + fx * PixelAt(gray, x0 + 1, y0)) +
          fy * ((1 - fx) * PixelAt(gray, x0, y0 + 1) + fx * PixelAt(gray, x0 + 1, y0 + 1));
 }
@@ -36,12 +50,12 @@ double ParabolaVertex(double a, double b, double c) {
 
 LineProfile SampleLine(const cv::Mat& gray, cv::Point2d from_px, cv::Point2d to_px,
                        double step_px) {
-  CheckInput(!gray.empty() && gray.channels() == 1 &&
+  Require(!gray.empty() && gray.channels() == 1 &&
                  (gray.depth() == CV_8U || gray.depth() == CV_32F || gray.depth() == CV_64F),
              "SampleLine: image must be a non-empty one-channel CV_8U, CV_32F or CV_64F image");
-  CheckInput(std::isfinite(step_px) && step_px > 0, "SampleLine: step_px must be positive");
+  Require(std::isfinite(step_px) && step_px > 0, "SampleLine: step_px must be positive");
   const double length_px = cv::norm(to_px - from_px);
-  CheckInput(std::isfinite(length_px) && length_px > 0, "SampleLine: segment has zero length");
+  Require(std::isfinite(length_px) && length_px > 0, "SampleLine: segment has zero length");
   LineProfile profile;
   profile.from_px = from_px;
   profile.direction = (to_px - from_px) / length_px;
@@ -54,7 +68,7 @@ LineProfile SampleLine(const cv::Mat& gray, cv::Point2d from_px, cv::Point2d to_
 }
 
 std::vector<double> GradientAlongLine(const LineProfile& profile, double smoothing_px) {
-  CheckInput(std::isfinite(smoothing_px) && smoothing_px >= 0,
+  Require(std::isfinite(smoothing_px) && smoothing_px >= 0,
              "GradientAlongLine: smoothing_px must be >= 0");
   std::vector<double> v = profile.values;
   const double sigma = smoothing_px / profile.step_px;  // in samples
@@ -64,10 +78,14 @@ std::vector<double> GradientAlongLine(const LineProfile& profile, double smoothi
     double sum = 0;
     for (int k = -radius; k <= radius; ++k) sum += kernel[k + radius] = std::exp(-0.5 * k * k / (sigma * sigma));
     const int n = static_cast<int>(v.size());
+    const double* values = profile.values.data();
     for (int i = 0; i < n; ++i) {
       double smoothed = 0;
-      for (int k = -radius; k <= radius; ++k) {
-        smoothed += kernel[k + radius] * profile.values[std::clamp(i + k, 0, n - 1)];
+      if (i >= radius && i + radius < n) {  // no clamping needed inside
+        for (int k = -radius; k <= radius; ++k) smoothed += kernel[k + radius] * values[i + k];
+      } else {
+        for (int k = -radius; k <= radius; ++k)
+          smoothed += kernel[k + radius] * values[std::clamp(i + k, 0, n - 1)];
       }
       v[i] = smoothed / sum;
     }
@@ -78,9 +96,9 @@ std::vector<double> GradientAlongLine(const LineProfile& profile, double smoothi
 }
 
 void SubpixelEdgeOptions::Check() const {
-  CheckInput(std::isfinite(min_strength) && min_strength > 0,
+  Require(std::isfinite(min_strength) && min_strength > 0,
              "SubpixelEdgeOptions.min_strength must be positive");
-  CheckInput(std::isfinite(smoothing_px) && smoothing_px >= 0,
+  Require(std::isfinite(smoothing_px) && smoothing_px >= 0,
              "SubpixelEdgeOptions.smoothing_px must be >= 0");
 }
 
