@@ -30,7 +30,8 @@
 // sigmas the bound rejects); the accepted normals there were within 2.4 deg. An outline fit
 // with a 1-2 px RMS is usually pulled by background edges, its center by several mm: axis
 // errors of 4-8 deg on the hard suite, which max_outline_axis_rms_px = 1 px leaves out
-// (axis RMS over the hard suite 2.2 -> 1.4 deg, max 7.9 -> 4.2 deg, 3 of 40 frames without).
+// (hard suite, full pipeline: axis RMS 2.2 -> 1.4 deg, max 7.9 -> 5.5 deg, 3 of 40 ok frames
+// without an axis; the fallback normals were 0.6-2.3 deg off).
 // Frames the model does not explain (no dark blob, too few edge points, large residuals,
 // left and right disagreeing) come out lost, not as a wrong center.
 #pragma once
