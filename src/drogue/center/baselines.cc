@@ -51,13 +51,6 @@ CenterResult EllipseCenterEstimator::Estimate(const CenterInput& input) const {
     return result;
   }
   result.center_px = fit.center_px;
-  // The fitted ellipse's bounding box: half extents sqrt(a^2 cos^2 t + b^2 sin^2 t) along u
-  // and sqrt(a^2 sin^2 t + b^2 cos^2 t) along v.
-  const double angle = fit.angle_deg * CV_PI / 180, a = fit.semi_axis1_px, b = fit.semi_axis2_px;
-  const double half_u = std::hypot(a * std::cos(angle), b * std::sin(angle));
-  const double half_v = std::hypot(a * std::sin(angle), b * std::cos(angle));
-  result.outline_box_px =
-      cv::Rect2d(fit.center_px.x - half_u, fit.center_px.y - half_v, 2 * half_u, 2 * half_v);
   result.edge_points_px = points.points_px;
   // Confidence: the share of rays that gave an inlier edge point.
   result.confidence = std::clamp(static_cast<double>(fit.num_inliers) / options_.num_rays, 0.0, 1.0);

@@ -30,7 +30,9 @@ struct EllipseCenterOptions {
 
 // `ellipse`: the outermost strong edge on rays from the box center (the drogue's outline
 // against the background), an ellipse fitted to those points with outlier rejection, and
-// its center, in the raw left image; outline_box_px is the fitted ellipse's bounding box.
+// its center, in the raw left image. It gives no outline_box_px: its outermost edge is
+// searched within the box it is given, so feeding it back to the tracker would grow the box
+// into the background (it did, by ~25% a frame, on the `fast` scenario).
 class EllipseCenterEstimator : public CenterEstimator {
  public:
   explicit EllipseCenterEstimator(const EllipseCenterOptions& options);

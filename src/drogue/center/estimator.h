@@ -64,7 +64,8 @@ struct CenterResult {
   MidlineFit horizontal, vertical;               // paper methods only
   std::vector<cv::Point2d> edge_points_px;       // ellipse method: the fitted points
   // The box of the drogue's outline as measured by the method (raw left pixels), where the
-  // method measures the outline: stage 1 corrects the tracker's size with it.
+  // method measures the outline independently of the box's extent (stereo-model: a 3D
+  // circle consistent in both images): stage 1 corrects the tracker's box with it.
   std::optional<cv::Rect2d> outline_box_px;
 };
 
