@@ -129,6 +129,17 @@ void BM_Roi(benchmark::State& state) {
 }
 BENCHMARK(BM_Roi)->Unit(benchmark::kMillisecond);
 
+// The same through the whole images' rectification maps, computed once (as the Locator does).
+void BM_RoiWithMaps(benchmark::State& state) {
+  const Fixture& f = Get();
+  const RectificationMaps maps = ComputeRectificationMaps(f.rig, f.rect);
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(MakeRoiPair(f.options.roi, f.rig, f.rect, f.frame.left, f.frame.right,
+                                         f.located.roi_box_raw_px, &maps));
+  }
+}
+BENCHMARK(BM_RoiWithMaps)->Unit(benchmark::kMillisecond);
+
 void BM_Segment(benchmark::State& state) {
   const Fixture& f = Get();
   // A copy: SegmentRingCone blurs its input in place (cv::Mat smooth = roi_gray shares the

@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include <opencv2/calib3d.hpp>
+#include <opencv2/imgproc.hpp>
+
 #include "drogue/util/error.h"
 
 namespace drogue {
@@ -14,9 +17,36 @@ void RoiPairOptions::Check() const {
   CheckInput(min_size_px >= 4, "roi: min_size_px must be at least 4");
 }
 
+RectificationMaps ComputeRectificationMaps(const StereoRig& rig, const Rectification& rect) {
+  const cv::Matx33d rectified_k(rect.focal_px, 0, rect.cx_px, 0, rect.focal_px, rect.cy_px, 0, 0,
+                                1);
+  RectificationMaps maps;
+  cv::initUndistortRectifyMap(rig.K1, rig.D1, rect.R1, rectified_k, rig.image_size, CV_16SC2,
+                              maps.left_xy, maps.left_fraction);
+  cv::initUndistortRectifyMap(rig.K2, rig.D2, rect.R2, rectified_k, rig.image_size, CV_16SC2,
+                              maps.right_xy, maps.right_fraction);
+  return maps;
+}
+
+namespace {
+
+cv::Mat RemapRoi(const cv::Mat& raw_image, const StereoRig& rig, const Rectification& rect,
+                 Camera camera, const cv::Rect& roi_px, const RectificationMaps* maps) {
+  if (!maps || (roi_px & cv::Rect(cv::Point(0, 0), rig.image_size)) != roi_px)
+    return RemapRectifiedRoi(raw_image, rig, rect, camera, roi_px);
+  const bool left = camera == Camera::kLeft;
+  cv::Mat out;
+  cv::remap(raw_image, out, (left ? maps->left_xy : maps->right_xy)(roi_px),
+            (left ? maps->left_fraction : maps->right_fraction)(roi_px), cv::INTER_LINEAR,
+            cv::BORDER_CONSTANT, cv::Scalar(0));
+  return out;
+}
+
+}  // namespace
+
 RoiPair MakeRoiPair(const RoiPairOptions& options, const StereoRig& rig,
                     const Rectification& rect, const cv::Mat& left_raw, const cv::Mat& right_raw,
-                    const cv::Rect2d& box_raw_px) {
+                    const cv::Rect2d& box_raw_px, const RectificationMaps* maps) {
   options.Check();
   RoiPair roi;
   if (box_raw_px.width < options.min_size_px || box_raw_px.height < options.min_size_px) {
@@ -68,8 +98,8 @@ RoiPair MakeRoiPair(const RoiPairOptions& options, const StereoRig& rig,
     roi.message = "the drogue's right-image region is outside the right image";
     return roi;
   }
-  roi.left = RemapRectifiedRoi(left_raw, rig, rect, Camera::kLeft, roi.left_roi_rect_px);
-  roi.right = RemapRectifiedRoi(right_raw, rig, rect, Camera::kRight, roi.right_roi_rect_px);
+  roi.left = RemapRoi(left_raw, rig, rect, Camera::kLeft, roi.left_roi_rect_px, maps);
+  roi.right = RemapRoi(right_raw, rig, rect, Camera::kRight, roi.right_roi_rect_px, maps);
   roi.success = true;
   return roi;
 }

@@ -36,11 +36,23 @@ struct RoiPair {
   double max_disparity_px = 0;
 };
 
+// The rectification maps of both whole images (for each rectified pixel its raw pixel, in
+// cv::convertMaps' fixed-point form: CV_16SC2 and CV_16UC1), computed once per rig, so that
+// per frame the ROIs are only remapped (about 34 MB for 1936x1456 images).
+struct RectificationMaps {
+  cv::Mat left_xy, left_fraction;
+  cv::Mat right_xy, right_fraction;
+};
+RectificationMaps ComputeRectificationMaps(const StereoRig& rig, const Rectification& rect);
+
 // Builds the rectified ROI pair for `box_raw_px` (raw left pixels). Fails (success = false)
 // when the box is smaller than min_size_px or when the right ROI falls outside the right
-// image. The images must be 8-bit gray of the rig's size (checked by the caller).
+// image. The images must be 8-bit gray of the rig's size (checked by the caller). With
+// `maps`, an ROI inside the rectified frame is remapped through them (the same pixels as
+// RemapRectifiedRoi up to the maps' 1/32 px interpolation steps, which it uses too);
+// otherwise its map is computed (RemapRectifiedRoi).
 RoiPair MakeRoiPair(const RoiPairOptions& options, const StereoRig& rig,
                     const Rectification& rect, const cv::Mat& left_raw, const cv::Mat& right_raw,
-                    const cv::Rect2d& box_raw_px);
+                    const cv::Rect2d& box_raw_px, const RectificationMaps* maps = nullptr);
 
 }  // namespace drogue

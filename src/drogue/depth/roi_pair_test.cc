@@ -37,6 +37,25 @@ TEST(RoiPair, RightRoiContainsTheRightImageOfTheBoxedObjectAtEveryDepthOfTheRang
   }
 }
 
+TEST(RoiPair, PrecomputedMapsGiveTheSamePixelsAsPerRoiMaps) {
+  const StereoRig rig = PaperRig();
+  const Rectification rect = ComputeRectification(rig);
+  cv::Mat left(rig.image_size, CV_8UC1), right(rig.image_size, CV_8UC1);
+  cv::randu(left, 0, 256);
+  cv::GaussianBlur(left, left, cv::Size(), 3);  // smooth, as camera images are
+  cv::flip(left, right, 1);
+  const RectificationMaps maps = ComputeRectificationMaps(rig, rect);
+  const cv::Rect2d box(700, 500, 380, 360);
+  const RoiPair computed = MakeRoiPair(RoiPairOptions{}, rig, rect, left, right, box);
+  const RoiPair mapped = MakeRoiPair(RoiPairOptions{}, rig, rect, left, right, box, &maps);
+  ASSERT_TRUE(computed.success && mapped.success);
+  EXPECT_EQ(mapped.left_roi_rect_px, computed.left_roi_rect_px);
+  EXPECT_EQ(mapped.right_roi_rect_px, computed.right_roi_rect_px);
+  // A map value on the other side of a 1/32 px step moves a pixel by at most one gray level.
+  EXPECT_LE(cv::norm(mapped.left, computed.left, cv::NORM_INF), 1.0);
+  EXPECT_LE(cv::norm(mapped.right, computed.right, cv::NORM_INF), 1.0);
+}
+
 TEST(RoiPair, TooSmallBoxFailsCleanly) {
   const StereoRig rig = PaperRig();
   const Rectification rect = ComputeRectification(rig);

@@ -20,6 +20,7 @@ Locator::Locator(const LocateOptions& options, const StereoRig& rig)
     : options_(options), rig_(rig), rect_(ComputeRectification(rig)) {
   options_.Check();
   estimator_ = CreateCenterEstimator(options_.method, options_.center);
+  if (estimator_->NeedsRoiPair()) maps_ = ComputeRectificationMaps(rig_, rect_);
 }
 
 LocateResult Locator::Locate(const cv::Mat& left_raw, const cv::Mat& right_raw,
@@ -50,7 +51,8 @@ void Locator::RunStages(const cv::Mat& left_raw, const cv::Mat& right_raw,
                           rig_.image_size)
           : (box_raw_px & image);
   if (estimator_->NeedsRoiPair()) {
-    out.roi = MakeRoiPair(options_.roi, rig_, rect_, left_raw, right_raw, out.roi_box_raw_px);
+    out.roi =
+        MakeRoiPair(options_.roi, rig_, rect_, left_raw, right_raw, out.roi_box_raw_px, &maps_);
     lap("roi");
   }
   const cv::Mat empty;

@@ -65,7 +65,8 @@ struct LocateResult {
 
 class Locator {
  public:
-  // Checks the options and the rig and rectifies the rig once.
+  // Checks the options and the rig and rectifies the rig once (with the whole images'
+  // rectification maps when the method needs the ROI pair).
   Locator(const LocateOptions& options, const StereoRig& rig);
 
   // Runs the stages on one frame: 8-bit gray images of the rig's size (checked: InputError).
@@ -87,6 +88,7 @@ class Locator {
   StereoRig rig_;
   Rectification rect_;
   std::unique_ptr<CenterEstimator> estimator_;
+  RectificationMaps maps_;  // computed once when the method needs the ROI pair
 };
 
 }  // namespace drogue
