@@ -22,7 +22,7 @@ class BoostedDetector : public Detector {
     CheckInput(!left_gray_full.empty() && left_gray_full.type() == CV_8UC1,
                "Detect: the image must be a non-empty 8-bit gray image");
     DetectionResult result;
-    const cv::Mat reduced = ReduceForDetection(left_gray_full, options_.resize_scale);
+    const cv::Mat reduced = ReduceImage(left_gray_full, options_.resize_scale);
     std::vector<Detection> windows =
         ScanImage(model_, options_, reduced, &result.windows_scanned);
     for (Detection& window : windows) {
@@ -63,15 +63,16 @@ std::string DefaultDetectorModelPath() {
   return std::string(DROGUE_DATA_DIR) + "/detector/drogue_boost.yaml.gz";
 }
 
-cv::Mat ReduceForDetection(const cv::Mat& gray_full, int resize_scale) {
-  const cv::Size reduced(gray_full.cols / resize_scale, gray_full.rows / resize_scale);
-  CheckInput(reduced.area() > 0, "ReduceForDetection: image smaller than resize_scale");
-  if (resize_scale == 1) return gray_full;
-  cv::Mat out;
-  cv::resize(gray_full(cv::Rect(0, 0, reduced.width * resize_scale,
-                                reduced.height * resize_scale)),
-             out, reduced, 0, 0, cv::INTER_AREA);
-  return out;
+cv::Mat ReduceImage(const cv::Mat& image_full, int resize_scale) {
+  CheckInput(!image_full.empty(), "ReduceImage: empty image");
+  CheckInput(resize_scale >= 1, "ReduceImage: resize_scale must be >= 1");
+  const cv::Size reduced(image_full.cols / resize_scale, image_full.rows / resize_scale);
+  CheckInput(reduced.area() > 0, "ReduceImage: image smaller than resize_scale");
+  if (resize_scale == 1) return image_full;
+  cv::Mat reduced_image;
+  const cv::Rect cropped(0, 0, reduced.width * resize_scale, reduced.height * resize_scale);
+  cv::resize(image_full(cropped), reduced_image, reduced, 0, 0, cv::INTER_AREA);
+  return reduced_image;
 }
 
 std::vector<Detection> ScanImage(const BoostedModel& model, const DetectorOptions& options,

@@ -88,9 +88,10 @@ std::vector<Detection> SuppressNonMaxima(std::vector<Detection> detections, doub
 
 double IntersectionOverUnion(const cv::Rect2d& a, const cv::Rect2d& b);
 
-// The image reduced by resize_scale as the detector sees it (cropped to a multiple of the
-// scale, INTER_AREA): the same as ReduceImage of track/resize.h, which sits below this
-// module in the layers.
-cv::Mat ReduceForDetection(const cv::Mat& gray_full, int resize_scale);
+// The image reduced by `resize_scale` (eq. 1, track/resize.h), as the detector and the
+// tracker see it: cropped to a multiple of the scale, then averaged over scale×scale blocks
+// (cv::INTER_AREA), so that a box maps exactly by division. Throws InputError for an empty
+// image, a scale < 1 or an image smaller than the scale.
+cv::Mat ReduceImage(const cv::Mat& image_full, int resize_scale);
 
 }  // namespace drogue

@@ -220,7 +220,7 @@ BoostedModel TrainDetector(const DetectorTrainingOptions& options,
       const bool with_drogue = i < options.positive_renders;
       const DetectorScene scene =
           RenderDetectorScene(options.scenes, with_drogue, false, options.seed, i);
-      images.push_back(ReduceForDetection(scene.left_gray_full, options.scan.resize_scale));
+      images.push_back(ReduceImage(scene.left_gray_full, options.scan.resize_scale));
       if (scene.box_full_px) {
         const cv::Rect2d& b = *scene.box_full_px;
         boxes.push_back(SquareAround({b.x / s, b.y / s, b.width / s, b.height / s}));

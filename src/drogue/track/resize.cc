@@ -1,7 +1,5 @@
 #include "drogue/track/resize.h"
 
-#include <opencv2/imgproc.hpp>
-
 #include "drogue/util/error.h"
 
 namespace drogue {
@@ -12,18 +10,6 @@ int ResizeScale(double width_px) {
   if (width_px < 400) return 2;
   if (width_px < 600) return 3;
   return 4;
-}
-
-cv::Mat ReduceImage(const cv::Mat& image_full, int resize_scale) {
-  CheckInput(!image_full.empty(), "ReduceImage: empty image");
-  CheckInput(resize_scale >= 1, "ReduceImage: resize_scale must be >= 1");
-  const cv::Size reduced(image_full.cols / resize_scale, image_full.rows / resize_scale);
-  CheckInput(reduced.area() > 0, "ReduceImage: image smaller than resize_scale");
-  if (resize_scale == 1) return image_full;
-  cv::Mat reduced_image;
-  const cv::Rect cropped(0, 0, reduced.width * resize_scale, reduced.height * resize_scale);
-  cv::resize(image_full(cropped), reduced_image, reduced, 0, 0, cv::INTER_AREA);
-  return reduced_image;
 }
 
 cv::Rect2d ToReducedPx(const cv::Rect2d& box_full_px, int resize_scale) {

@@ -11,7 +11,7 @@
 // 5-px grid. For detection, when no box is known yet, the region is the whole image, whose
 // width (1936 px) gives 4: the detector's own option (detect/detector.h) defaults to that.
 //
-// Reduced images: the image is cropped to a multiple of the scale and averaged over
+// Reduced images (ReduceImage, detect/detector.h, shared with the detector): the image is cropped to a multiple of the scale and averaged over
 // scale×scale blocks (cv::INTER_AREA), so that a box maps exactly by division:
 // box_reduced_px = box_full_px / resize_scale (cv::Rect x is the index of the first
 // column, i.e. the left edge is at x - 0.5 in the pixel-center convention of
@@ -25,10 +25,6 @@ namespace drogue {
 // Eq. 1: 1 for width < 200, 2 for 200 <= width < 400, 3 for 400 <= width < 600, 4 for
 // width >= 600 (width in full-resolution pixels). Throws InputError for a negative width.
 int ResizeScale(double width_px);
-
-// The image reduced by `resize_scale` (INTER_AREA over scale×scale blocks, after cropping
-// to a multiple of the scale). Throws InputError for an empty image or a scale < 1.
-cv::Mat ReduceImage(const cv::Mat& image_full, int resize_scale);
 
 // Box conversions between full-resolution and reduced pixels (exact; see above).
 cv::Rect2d ToReducedPx(const cv::Rect2d& box_full_px, int resize_scale);

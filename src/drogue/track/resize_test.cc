@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include "drogue/detect/detector.h"
 #include "drogue/util/error.h"
 
 namespace drogue {
