@@ -5,8 +5,10 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <condition_variable>
 #include <future>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <thread>
 
@@ -30,6 +32,42 @@ std::string SizeText(cv::Size size) {
   return std::to_string(size.width) + "x" + std::to_string(size.height);
 }
 
+// The corner searches still running on detached threads. At process exit it waits up to
+// kExitWait for them, since a search given up after its timeout that is still inside OpenCV
+// when the process tears OpenCV's thread pool down crashes the exit. Statics are destroyed
+// in the reverse order of their construction, so OpenCV's pool (made on its first parallel
+// loop) is made before this static: its destructor then runs first.
+class RunningSearches {
+ public:
+  static RunningSearches& Get() {
+    static RunningSearches& searches = *[] {
+      cv::parallel_for_(cv::Range(0, 2), [](const cv::Range&) {});
+      static RunningSearches made;
+      return &made;
+    }();
+    return searches;
+  }
+  void Start() {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    ++running_;
+  }
+  void End() {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    --running_;
+    ended_.notify_all();
+  }
+  ~RunningSearches() {
+    constexpr std::chrono::seconds kExitWait(30);
+    std::unique_lock<std::mutex> lock(mutex_);
+    ended_.wait_for(lock, kExitWait, [this] { return running_ == 0; });
+  }
+
+ private:
+  std::mutex mutex_;
+  std::condition_variable ended_;
+  int running_ = 0;
+};
+
 // The board's corners, or nothing if not all were found or the search timed out. The search
 // runs on a detached thread rather than in std::async: the future of std::async blocks in its
 // destructor until the search ends, so a hung search would hang the caller anyway.
@@ -46,7 +84,12 @@ std::optional<Corners> FindCorners(const cv::Mat& gray, const ChessboardCalibrat
         return corners;
       });
   std::future<std::optional<Corners>> result = search->get_future();
-  std::thread([search] { (*search)(); }).detach();
+  RunningSearches& running = RunningSearches::Get();
+  running.Start();
+  std::thread([search, &running] {
+    (*search)();
+    running.End();
+  }).detach();
   if (result.wait_for(std::chrono::duration<double>(options.corner_timeout_s)) !=
       std::future_status::ready) {
     timed_out = true;
