@@ -4,6 +4,7 @@
 // (rendered once; PNG decoding is measured on its own). See bench/README.md.
 #include <cstdio>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -267,7 +268,7 @@ void BM_Locate(benchmark::State& state, const std::string& method) {
 }
 
 // Tracking mode, end to end: the KCF update on the reduced image, then Locate with the given
-// method on its box.
+// method on its box, with the last iteration's depth as the hint, as the sequence runner does.
 void BM_TrackingFrame(benchmark::State& state, const std::string& method) {
   const Fixture& f = Get();
   LocateOptions options;
@@ -276,6 +277,7 @@ void BM_TrackingFrame(benchmark::State& state, const std::string& method) {
   DrogueTracker tracker{TrackerOptions()};
   tracker.Init(f.frame.left, f.box_px);
   bool success = true;
+  std::optional<double> depth_hint_mm;
   for (auto _ : state) {
     const TrackResult tracked = tracker.Update(f.frame.left);
     if (!tracked.success) {
@@ -283,7 +285,11 @@ void BM_TrackingFrame(benchmark::State& state, const std::string& method) {
       success = false;
       continue;
     }
-    success &= locator.Locate(f.frame.left, f.frame.right, tracker.box_full_px()).success;
+    const LocateResult located =
+        locator.Locate(f.frame.left, f.frame.right, tracker.box_full_px(), depth_hint_mm);
+    success &= located.success;
+    depth_hint_mm.reset();
+    if (located.center.center_in_left_mm) depth_hint_mm = located.center.center_in_left_mm->z;
   }
   if (!success) state.SkipWithError("tracking or locating failed");
 }

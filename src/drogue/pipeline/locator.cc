@@ -1,5 +1,8 @@
 #include "drogue/pipeline/locator.h"
 
+#include <algorithm>
+#include <cmath>
+
 #include "drogue/camera/calibration_io.h"
 #include "drogue/util/error.h"
 #include "drogue/util/timer.h"
@@ -14,6 +17,8 @@ void LocateOptions::Check() const {
   stereo.Check();
   depth.Check();
   center.Check();
+  CheckInput(std::isfinite(depth_hint_tolerance) && depth_hint_tolerance > 0,
+             "LocateOptions.depth_hint_tolerance must be positive");
 }
 
 Locator::Locator(const LocateOptions& options, const StereoRig& rig)
@@ -24,16 +29,18 @@ Locator::Locator(const LocateOptions& options, const StereoRig& rig)
 }
 
 LocateResult Locator::Locate(const cv::Mat& left_raw, const cv::Mat& right_raw,
-                             const cv::Rect2d& box_raw_px) const {
+                             const cv::Rect2d& box_raw_px,
+                             const std::optional<double>& depth_hint_mm) const {
   Timer total;
   LocateResult out;
-  RunStages(left_raw, right_raw, box_raw_px, out);
+  RunStages(left_raw, right_raw, box_raw_px, depth_hint_mm, out);
   out.timing_ms.emplace_back("total", total.ElapsedMs());
   return out;
 }
 
 void Locator::RunStages(const cv::Mat& left_raw, const cv::Mat& right_raw,
-                        const cv::Rect2d& box_raw_px, LocateResult& out) const {
+                        const cv::Rect2d& box_raw_px,
+                        const std::optional<double>& depth_hint_mm, LocateResult& out) const {
   CheckInput(left_raw.type() == CV_8UC1 && right_raw.type() == CV_8UC1,
              "locate: images must be 8-bit gray");
   CheckImageSize(rig_, left_raw.size(), "left image");
@@ -51,8 +58,15 @@ void Locator::RunStages(const cv::Mat& left_raw, const cv::Mat& right_raw,
                           rig_.image_size)
           : (box_raw_px & image);
   if (estimator_->NeedsRoiPair()) {
-    out.roi =
-        MakeRoiPair(options_.roi, rig_, rect_, left_raw, right_raw, out.roi_box_raw_px, &maps_);
+    RoiPairOptions roi = options_.roi;
+    if (depth_hint_mm && *depth_hint_mm > 0) {
+      const double t = 1 + options_.depth_hint_tolerance;
+      const double low = options_.roi.min_depth_mm, high = options_.roi.max_depth_mm;
+      roi.min_depth_mm = std::clamp(*depth_hint_mm / t, low, high);
+      roi.max_depth_mm = std::clamp(*depth_hint_mm * t, low, high);
+      if (roi.max_depth_mm <= roi.min_depth_mm) roi = options_.roi;  // hint outside the range
+    }
+    out.roi = MakeRoiPair(roi, rig_, rect_, left_raw, right_raw, out.roi_box_raw_px, &maps_);
     lap("roi");
   }
   const cv::Mat empty;

@@ -11,6 +11,7 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -46,6 +47,10 @@ struct LocateOptions {
   RectifiedFilterOptions stereo;    // its disparity range is set per frame from `roi`
   DepthMapOptions depth;
   CenterOptions center;
+  // With a depth hint (the tracked drogue's Z in the last frame), the right ROI covers only
+  // the depths hint / (1 + t) .. hint * (1 + t) within roi's range, t = this: a narrower
+  // right ROI and disparity search. 0.25 allows a 20 % change of distance a frame.
+  double depth_hint_tolerance = 0.25;  // relative, > 0
 
   void Check() const;
 };
@@ -71,7 +76,8 @@ class Locator {
 
   // Runs the stages on one frame: 8-bit gray images of the rig's size (checked: InputError).
   LocateResult Locate(const cv::Mat& left_raw, const cv::Mat& right_raw,
-                      const cv::Rect2d& box_raw_px) const;
+                      const cv::Rect2d& box_raw_px,
+                      const std::optional<double>& depth_hint_mm = std::nullopt) const;
 
   // The results-format line of a located frame (a failure is a "lost" frame).
   FrameResult ToFrameResult(int frame, const LocateResult& located) const;
@@ -82,7 +88,7 @@ class Locator {
 
  private:
   void RunStages(const cv::Mat& left_raw, const cv::Mat& right_raw, const cv::Rect2d& box_raw_px,
-                 LocateResult& out) const;
+                 const std::optional<double>& depth_hint_mm, LocateResult& out) const;
 
   LocateOptions options_;
   StereoRig rig_;

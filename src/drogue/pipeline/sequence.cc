@@ -24,13 +24,15 @@ double TotalMs(const LocateResult& located) {
   return located.timing_ms.empty() ? 0 : located.timing_ms.back().second;
 }
 
-// Stage 1 and stages 2-3 of one frame (pipeline/stage_one.h): the tracked box first; when it
-// holds no drogue, or nothing is tracked, the detector's candidates in turn until one is
-// verified. Returns the located result of the box taken, or of the last box tried (then not
+// Stage 1 and stages 2-3 of one frame (pipeline/stage_one.h): the tracked box first, with
+// the last frame's depth as the hint that narrows the right ROI (LocateOptions); when it
+// holds no drogue, or nothing is tracked, the detector's candidates in turn (no hint) until
+// one is verified. Returns the located result of the box taken, or of the last box tried (then not
 // a success); none when there was no box at all. Stage-1 times go to `stage_ms` (failed
 // attempts of stages 2-3 as "retry"), what went wrong to `message`.
 std::optional<LocateResult> LocateWithStageOne(const Locator& locator, StageOne& stage_one,
                                                const Dataset::Frame& frame,
+                                               const std::optional<double>& depth_hint_mm,
                                                std::vector<std::pair<std::string, double>>* stage_ms,
                                                std::string* message, int* detections) {
   auto note = [&](const std::string& part) {
@@ -46,7 +48,7 @@ std::optional<LocateResult> LocateWithStageOne(const Locator& locator, StageOne&
   note(tracked.message);
   std::optional<LocateResult> located;
   if (tracked.box_full_px) {
-    located = locator.Locate(frame.left, frame.right, *tracked.box_full_px);
+    located = locator.Locate(frame.left, frame.right, *tracked.box_full_px, depth_hint_mm);
     if (located->success) {
       note(stage_one.Found(frame.left, *tracked.box_full_px, located->center.outline_box_px));
       return finish(std::move(located));
@@ -154,6 +156,7 @@ SequenceSummary RunSequence(const SequenceOptions& options, FrameSource& source,
     if (it == times.end()) it = times.insert(times.end(), {stage, {}});
     it->second.push_back(ms);
   };
+  std::optional<double> depth_hint_mm;  // the last frame's center depth, while it is found
   Dataset::Frame frame;
   while (source.Next(frame)) {
     FrameResult result;
@@ -179,10 +182,14 @@ SequenceSummary RunSequence(const SequenceOptions& options, FrameSource& source,
           stage_one_message = "frame " + std::to_string(frame.id) + ": no ground truth for the box";
         }
       } else {
-        located = LocateWithStageOne(locator, *stage_one, frame, &stage_one_ms,
+        located = LocateWithStageOne(locator, *stage_one, frame, depth_hint_mm, &stage_one_ms,
                                      &stage_one_message, &summary.detections);
       }
       result.message = stage_one_message;
+      depth_hint_mm.reset();
+      if (located && located->success && located->center.center_in_left_mm) {
+        depth_hint_mm = located->center.center_in_left_mm->z;
+      }
       if (located) {
         result = locator.ToFrameResult(frame.id, *located);
         if (!located->success && !stage_one_message.empty()) {
