@@ -82,4 +82,17 @@ StereoRig PaperRig() {
   return rig;
 }
 
+StereoRig SmallPaperRig(cv::Size image_size) {
+  StereoRig rig = PaperRig();
+  const double scale = static_cast<double>(image_size.width) / rig.image_size.width;
+  rig.image_size = image_size;
+  for (cv::Matx33d* K : {&rig.K1, &rig.K2}) {
+    (*K)(0, 0) *= scale;
+    (*K)(1, 1) *= scale;
+    (*K)(0, 2) = (image_size.width - 1) / 2.0;
+    (*K)(1, 2) = (image_size.height - 1) / 2.0;
+  }
+  return rig;
+}
+
 }  // namespace drogue

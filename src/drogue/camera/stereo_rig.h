@@ -51,4 +51,9 @@ std::vector<cv::Point2d> ProjectToRight(const StereoRig& rig,
 // for both cameras, so that the distortion code is exercised.
 StereoRig PaperRig();
 
+// PaperRig() for images of `image_size` (small renders for tests): focal lengths scaled by
+// image_size.width / 1936, principal points at the new image center; the same distortion
+// and extrinsics, so nearly the same field of view.
+StereoRig SmallPaperRig(cv::Size image_size);
+
 }  // namespace drogue

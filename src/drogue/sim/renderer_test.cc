@@ -19,20 +19,6 @@ namespace {
 // on the 4x4 subpixel grid adds < 0.01 px.
 constexpr double kHoleCentroidTolerancePx = 0.05;
 
-// The paper's rig scaled to 640x480 (same field of view and distortion), for fast renders.
-StereoRig SmallRig() {
-  StereoRig rig = PaperRig();
-  const double scale = 640.0 / rig.image_size.width;
-  rig.image_size = cv::Size(640, 480);
-  for (cv::Matx33d* K : {&rig.K1, &rig.K2}) {
-    (*K)(0, 0) *= scale;
-    (*K)(1, 1) *= scale;
-    (*K)(0, 2) = (rig.image_size.width - 1) / 2.0;
-    (*K)(1, 2) = (rig.image_size.height - 1) / 2.0;
-  }
-  return rig;
-}
-
 DrogueModel UntexturedModel() {
   DrogueModel model;
   model.texture_contrast = 0;
@@ -131,7 +117,7 @@ TEST(RenderStereo, FullSizeFrontalRenderPutsTheHoleOnTheProjectedCenter) {
 }
 
 TEST(RenderStereo, OffCenterTiltedRenderPutsTheHoleOnTheProjectedCenter) {
-  const StereoRig rig = SmallRig();
+  const StereoRig rig = SmallPaperRig({640, 480});
   const DrogueModel model = UntexturedModel();
   RenderOptions options;
   options.supersampling = 8;  // the hole is only ~14 px wide at this scale
@@ -152,7 +138,7 @@ TEST(RenderStereo, OffCenterTiltedRenderPutsTheHoleOnTheProjectedCenter) {
 }
 
 TEST(RenderStereo, GroundTruthIsTheProjectionOfTheCouplingCenter) {
-  const StereoRig rig = SmallRig();
+  const StereoRig rig = SmallPaperRig({640, 480});
   const DrogueModel model;
   const DroguePose pose = FacingPose({-120, 60, 2100}, -7, 4, 20);
   const StereoFrame frame = RenderStereo(RenderOptions{}, rig, model, pose, PlainBackground());
@@ -197,7 +183,7 @@ TEST(RenderStereo, TriangulatingTheGroundTruthProjectionsRecoversTheCenter) {
 }
 
 TEST(RenderStereo, BoxBoundsWhereTheDrogueChangesTheImage) {
-  const StereoRig rig = SmallRig();
+  const StereoRig rig = SmallPaperRig({640, 480});
   const DrogueModel model;
   // A uniform background, so that supersampling it changes nothing.
   Background background;
@@ -221,7 +207,7 @@ TEST(RenderStereo, BoxBoundsWhereTheDrogueChangesTheImage) {
 }
 
 TEST(RenderStereo, DrogueBehindTheCameraRendersWithoutCrashing) {
-  const StereoRig rig = SmallRig();
+  const StereoRig rig = SmallPaperRig({640, 480});
   const StereoFrame frame = RenderStereo(RenderOptions{}, rig, DrogueModel{}, FacingPose({0, 0, -50}),
                                          PlainBackground());
   EXPECT_FALSE(frame.inside_images);
@@ -243,7 +229,8 @@ DroguePose PoseWithRimAt(const StereoRig& rig, cv::Point2d rim_px, double distan
 }
 
 TEST(RenderStereo, DroguePartlyOrWhollyOutsideHasGroundTruthOnlyWhenTheCenterIsInside) {
-  const StereoRig rig = SmallRig();  // the drogue's outline is ~110 px wide at 2000 mm
+  // The drogue's outline is ~110 px wide at 2000 mm.
+  const StereoRig rig = SmallPaperRig({640, 480});
   const DrogueModel model;
   const Background background = PlainBackground();
   const StereoFrame empty = RenderStereo(RenderOptions{}, rig, model, std::nullopt, background);
@@ -290,7 +277,7 @@ TEST(RenderStereo, ProbeOverTheDrogueHasTheProbesShadingAndLeavesTheGroundTruth)
   // The probe's shading varies across a pixel; its mean differs from the central ray's by
   // well under a gray level.
   constexpr double kShadingToleranceGray = 1.0;
-  const StereoRig rig = SmallRig();
+  const StereoRig rig = SmallPaperRig({640, 480});
   const DrogueModel model = UntexturedModel();
   const Background background = PlainBackground();
   const Lighting lighting;

@@ -18,19 +18,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-StereoRig SmallRig() {
-  StereoRig rig = PaperRig();
-  const double scale = 320.0 / rig.image_size.width;
-  rig.image_size = cv::Size(320, 240);
-  for (cv::Matx33d* K : {&rig.K1, &rig.K2}) {
-    (*K)(0, 0) *= scale;
-    (*K)(1, 1) *= scale;
-    (*K)(0, 2) = (rig.image_size.width - 1) / 2.0;
-    (*K)(1, 2) = (rig.image_size.height - 1) / 2.0;
-  }
-  return rig;
-}
-
 fs::path TempDir(const std::string& name) {
   const fs::path dir = fs::temp_directory_path() / ("drogue_scenario_test_" + name);
   fs::remove_all(dir);
@@ -142,7 +129,7 @@ TEST(MakeNamedScenario, EnterLeaveLeavesAndReentersTheViewAt25To40PxPerFrame) {
 }
 
 TEST(RenderScenarioFrame, EnterLeaveWritesGroundTruthRowsOnlyForCentersInsideTheImage) {
-  const Scenario s = MakeNamedScenario("enter-leave", 1, SmallRig());
+  const Scenario s = MakeNamedScenario("enter-leave", 1, SmallPaperRig({320, 240}));
   const fs::path dir = TempDir("enter_leave");
   int with_truth = 0, without_truth = 0;
   {
@@ -289,7 +276,7 @@ TEST(MakeNamedScenario, UnknownNameThrowsListingTheKnownNames) {
 }
 
 TEST(RenderScenarioFrame, SameSeedGivesIdenticalBytesAndOtherSeedsChangeTheNoise) {
-  const Scenario a = MakeNamedScenario("smoke", 5, SmallRig());
+  const Scenario a = MakeNamedScenario("smoke", 5, SmallPaperRig({320, 240}));
   const StereoFrame first = RenderScenarioFrame(a, 1);
   const StereoFrame again = RenderScenarioFrame(a, 1);
   EXPECT_EQ(cv::norm(first.left, again.left, cv::NORM_INF), 0);
@@ -304,7 +291,7 @@ TEST(RenderScenarioFrame, SameSeedGivesIdenticalBytesAndOtherSeedsChangeTheNoise
 }
 
 TEST(RenderScenarioFrame, GroundTruthSurvivesTheDatasetFiles) {
-  const Scenario s = MakeNamedScenario("smoke", 1, SmallRig());
+  const Scenario s = MakeNamedScenario("smoke", 1, SmallPaperRig({320, 240}));
   const fs::path dir = TempDir("dataset");
   {
     DatasetWriter writer(dir.string(), s.rig);
@@ -333,7 +320,7 @@ TEST(RenderScenarioFrame, GroundTruthSurvivesTheDatasetFiles) {
 
 TEST(LoadScenarioFile, ReadsASweepWithOverridesAndARelativeCalibration) {
   const fs::path dir = TempDir("sweep");
-  WriteStereoRig(SmallRig(), (dir / "rig.yaml").string());
+  WriteStereoRig(SmallPaperRig({320, 240}), (dir / "rig.yaml").string());
   const fs::path file = WriteFile(dir / "sweep.yaml", R"(%YAML:1.0
 ---
 name: my-sweep
@@ -349,7 +336,7 @@ sweep: { start_mm: [-100, 0, 2000], end_mm: [100, 0, 2000], steps: 5, yaw_deg: 4
   const Scenario s = LoadScenarioFile(file.string());
   EXPECT_EQ(s.name, "my-sweep");
   EXPECT_EQ(s.seed, 9u);
-  EXPECT_EQ(s.rig.image_size, SmallRig().image_size);
+  EXPECT_EQ(s.rig.image_size, SmallPaperRig({320, 240}).image_size);
   EXPECT_DOUBLE_EQ(s.model.depth_mm, 110);
   EXPECT_EQ(s.model.num_bands, 6);
   EXPECT_EQ(s.render.supersampling, 2);
