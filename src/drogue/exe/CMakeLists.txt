@@ -13,5 +13,5 @@ add_executable(drogue
 target_link_libraries(drogue PRIVATE
   drogue_util drogue_camera drogue_sim drogue_dataset drogue_eval drogue_match drogue_pipeline
   drogue_detect drogue_track
-  CLI11::CLI11 nlohmann_json::nlohmann_json)
+  CLI11::CLI11 nlohmann_json::nlohmann_json glog::glog)
 drogue_set_warnings(drogue)

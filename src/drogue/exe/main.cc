@@ -5,11 +5,16 @@
 #include <vector>
 
 #include <CLI/CLI.hpp>
+#include <glog/logging.h>
 
 #include "drogue/exe/commands.h"
 #include "drogue/util/error.h"
 
 int main(int argc, char** argv) {
+  // Ceres reports expected numerical failures through glog (a degenerate double-Gaussian
+  // fit's rank-deficient covariance); the stages already report them in their results
+  // ("lost" with the reason), so the command keeps glog to fatal errors.
+  FLAGS_minloglevel = google::GLOG_FATAL;
   CLI::App app{
       "drogue: finds the center point of an aerial-refueling drogue in a calibrated stereo "
       "camera pair, without markers, to sub-pixel precision."};
