@@ -1,5 +1,6 @@
 #include "drogue/camera/stereo_rig.h"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -66,6 +67,16 @@ std::vector<cv::Point2d> ProjectToRight(const StereoRig& rig,
   cv::Rodrigues(rig.R, rvec);
   cv::projectPoints(points_in_left_mm, rvec, rig.T_mm, rig.K2, rig.D2, pixels);
   return pixels;
+}
+
+cv::Rect2d BoundingBoxPx(const std::vector<cv::Point2d>& points_px) {
+  CheckInput(!points_px.empty(), "BoundingBoxPx: no points");
+  cv::Point2d low = points_px.front(), high = low;
+  for (const cv::Point2d& p : points_px) {
+    low = {std::min(low.x, p.x), std::min(low.y, p.y)};
+    high = {std::max(high.x, p.x), std::max(high.y, p.y)};
+  }
+  return {low, high};
 }
 
 StereoRig PaperRig() {

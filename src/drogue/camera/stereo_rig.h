@@ -43,6 +43,10 @@ std::vector<cv::Point2d> ProjectToLeft(const StereoRig& rig,
 std::vector<cv::Point2d> ProjectToRight(const StereoRig& rig,
                                         const std::vector<cv::Point3d>& points_in_left_mm);
 
+// The smallest box containing the points (x, y the least coordinates; width, height the
+// extents), in their pixels. Needs at least one point.
+cv::Rect2d BoundingBoxPx(const std::vector<cv::Point2d>& points_px);
+
 // The default rig, from the figures printed in the paper (section 3.1): the GT1920 pair,
 // 1936x1456, fc_left = [2788.27261 2788.50299], fc_right = [2806.12065 2805.90578],
 // om = [-0.00459 -0.00033 0.00418] (Rodrigues), T = [-234.21569 0.56396 2.83945] mm.

@@ -25,6 +25,13 @@ TEST(StereoRig, ProjectionOfAPointOnTheLeftAxisIsThePrincipalPoint) {
   EXPECT_NEAR(px[0].y, rig.K1(1, 2), 1e-9);
 }
 
+TEST(BoundingBoxPx, SpansTheExtremesOfThePoints) {
+  const cv::Rect2d box = BoundingBoxPx({{3.5, -1}, {-2, 4.25}, {0, 0}});
+  EXPECT_EQ(box, cv::Rect2d(-2, -1, 5.5, 5.25));
+  EXPECT_EQ(BoundingBoxPx({{7, 8}}), cv::Rect2d(7, 8, 0, 0));
+  EXPECT_THROW(BoundingBoxPx({}), InputError);
+}
+
 TEST(StereoRig, CheckRejectsNonPositiveFocalLength) {
   StereoRig rig = PaperRig();
   rig.K2(1, 1) = 0;

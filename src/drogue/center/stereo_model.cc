@@ -331,15 +331,7 @@ cv::Rect2d RawLeftBoxOfCircle(const StereoRig& rig, const Rectification& rect,
                               const CircleFit3d& circle) {
   std::vector<cv::Point3d> points_in_left;
   for (const cv::Vec3d& p : CirclePoints(circle, 360)) points_in_left.emplace_back(rect.R1.t() * p);
-  std::vector<cv::Point2d> image_px = ProjectToLeft(rig, points_in_left);
-  double x0 = image_px[0].x, y0 = image_px[0].y, x1 = x0, y1 = y0;
-  for (const cv::Point2d& p : image_px) {
-    x0 = std::min(x0, p.x);
-    y0 = std::min(y0, p.y);
-    x1 = std::max(x1, p.x);
-    y1 = std::max(y1, p.y);
-  }
-  return {x0, y0, x1 - x0, y1 - y0};
+  return BoundingBoxPx(ProjectToLeft(rig, points_in_left));
 }
 
 // A fit of one circle seen in both ROIs: ellipses in ROI pixels, the 3D circle.

@@ -66,19 +66,14 @@ RoiPair MakeRoiPair(const RoiPairOptions& options, const StereoRig& rig,
                                    {box_raw_px.x, y},
                                    {box_raw_px.x + box_raw_px.width, y}});
   }
-  const auto outline_rect = RawToRectified(rig, rect, Camera::kLeft, outline);
-  double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
-  for (const cv::Point2d& p : outline_rect) {
-    x0 = std::min(x0, p.x);
-    y0 = std::min(y0, p.y);
-    x1 = std::max(x1, p.x);
-    y1 = std::max(y1, p.y);
-  }
+  const cv::Rect2d outline_rect =
+      BoundingBoxPx(RawToRectified(rig, rect, Camera::kLeft, outline));
   const int m = options.margin_px;
-  roi.left_roi_rect_px = cv::Rect(cv::Point(static_cast<int>(std::floor(x0)) - m,
-                                            static_cast<int>(std::floor(y0)) - m),
-                                  cv::Point(static_cast<int>(std::ceil(x1)) + m + 1,
-                                            static_cast<int>(std::ceil(y1)) + m + 1));
+  roi.left_roi_rect_px =
+      cv::Rect(cv::Point(static_cast<int>(std::floor(outline_rect.x)) - m,
+                         static_cast<int>(std::floor(outline_rect.y)) - m),
+               cv::Point(static_cast<int>(std::ceil(outline_rect.br().x)) + m + 1,
+                         static_cast<int>(std::ceil(outline_rect.br().y)) + m + 1));
   roi.min_disparity_px = rect.DisparityAtDepth(options.max_depth_mm);
   roi.max_disparity_px = rect.DisparityAtDepth(options.min_depth_mm);
   const cv::Rect image(cv::Point(0, 0), rig.image_size);

@@ -21,17 +21,10 @@ cv::Rect2d GroundTruthBox(const StereoRig& rig, const GroundTruthRow& truth,
     const cv::Vec3d p = rim_center + outline_diameter_mm / 2 * (std::cos(a) * e1 + std::sin(a) * e2);
     circle.emplace_back(p[0], p[1], p[2]);
   }
-  const std::vector<cv::Point2d> px = ProjectToLeft(rig, circle);
-  double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
-  for (const cv::Point2d& p : px) {
-    x0 = std::min(x0, p.x);
-    y0 = std::min(y0, p.y);
-    x1 = std::max(x1, p.x);
-    y1 = std::max(y1, p.y);
-  }
+  const cv::Rect2d b = BoundingBoxPx(ProjectToLeft(rig, circle));
   // Box x, y are the first column and row indices: the outline's extreme pixels.
-  return {std::floor(x0), std::floor(y0), std::ceil(x1) - std::floor(x0) + 1,
-          std::ceil(y1) - std::floor(y0) + 1};
+  return {std::floor(b.x), std::floor(b.y), std::ceil(b.br().x) - std::floor(b.x) + 1,
+          std::ceil(b.br().y) - std::floor(b.y) + 1};
 }
 
 }  // namespace drogue

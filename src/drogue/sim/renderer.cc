@@ -206,17 +206,6 @@ cv::Mat RenderCamera(const CameraScene& scene, const PixelRays& rays, cv::Rect b
   return radiance;
 }
 
-cv::Rect2d BoxOf(const std::vector<cv::Point2d>& pixels) {
-  double x0 = std::numeric_limits<double>::infinity(), y0 = x0, x1 = -x0, y1 = -x0;
-  for (const cv::Point2d& p : pixels) {
-    x0 = std::min(x0, p.x);
-    y0 = std::min(y0, p.y);
-    x1 = std::max(x1, p.x);
-    y1 = std::max(y1, p.y);
-  }
-  return {x0, y0, x1 - x0, y1 - y0};
-}
-
 bool Inside(const cv::Rect2d& box, cv::Size size, double margin_px) {
   return box.x >= margin_px && box.y >= margin_px &&
          box.x + box.width <= size.width - 1 - margin_px &&
@@ -334,8 +323,8 @@ DrogueBoxes ProjectDrogueBoxes(const StereoRig& rig, const DrogueModel& model,
                                const DroguePose& pose, double margin_px) {
   const std::vector<cv::Point3d> outline = OutlinePointsInLeftMm(model, pose);
   DrogueBoxes boxes;
-  boxes.left_px = BoxOf(ProjectToLeft(rig, outline));
-  boxes.right_px = BoxOf(ProjectToRight(rig, outline));
+  boxes.left_px = BoundingBoxPx(ProjectToLeft(rig, outline));
+  boxes.right_px = BoundingBoxPx(ProjectToRight(rig, outline));
   bool in_front = true;
   for (const cv::Point3d& p : outline) {
     const cv::Vec3d in_right = rig.R * cv::Vec3d(p) + rig.T_mm;
