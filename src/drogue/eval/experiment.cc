@@ -325,8 +325,10 @@ ExperimentResult RunExperiment(const ExperimentOptions& options,
            {"rms_radial_px", bin.rms_radial_px ? nlohmann::json(*bin.rms_radial_px) : nullptr}});
     }
     entry["run_s"] = run_s[m];
-    entry["detector_runs"] = summaries[m].second.detections;
     const auto [covered, roi_frames] = RoiCoverage(scenario, results, options.methods[m]);
+    result.stage_one.push_back(
+        {options.methods[m], summaries[m].second.detections, covered, roi_frames});
+    entry["detector_runs"] = summaries[m].second.detections;
     entry["roi_covers_drogue"] = {{"covered", covered}, {"frames", roi_frames}};
     for (const auto& [name, timing] : summaries[m].second.timing) {
       entry["timing_ms"][name] = {{"median", timing.median_ms}, {"p95", timing.p95_ms}};
@@ -365,11 +367,10 @@ std::string FormatStageOneTable(const ExperimentResult& result) {
   const auto whole = [](const std::optional<int>& n) { return n ? std::to_string(*n) : "-"; };
   for (const MethodMetrics& m : result.report.methods) {
     std::string runs = "-", covers = "-";
-    for (const nlohmann::json& entry : result.json.at("methods")) {
-      if (entry["method"] != m.method) continue;
-      runs = std::to_string(entry.value("detector_runs", 0));
-      const nlohmann::json& c = entry["roi_covers_drogue"];
-      covers = std::to_string(c["covered"].get<int>()) + "/" + std::to_string(c["frames"].get<int>());
+    for (const MethodStageOne& s : result.stage_one) {
+      if (s.method != m.method) continue;
+      runs = std::to_string(s.detector_runs);
+      covers = std::to_string(s.roi_covered) + "/" + std::to_string(s.roi_frames);
     }
     rows.push_back({m.method, std::to_string(m.ok), std::to_string(m.lost),
                     std::to_string(m.false_ok_frames.size()),

@@ -64,12 +64,21 @@ struct MethodDisplacement {
   std::vector<DisplacementBin> bins;  // the same bins for every method, low to high
 };
 
+// Stage-1 figures of one method's run that the results file does not hold.
+struct MethodStageOne {
+  std::string method;
+  int detector_runs = 0;        // frames where the detector ran (SequenceSummary)
+  int roi_covered = 0;          // frames whose compensated box contains the whole outline
+  int roi_frames = 0;           // frames with a box and the drogue wholly inside both images
+};
+
 struct ExperimentResult {
   bool success = false;
   std::string message;
   int frames = 0;                         // frames rendered (and run per method)
   EvalReport report;                      // Evaluate() on OUT/results.jsonl
   std::vector<MethodDisplacement> displacement;  // per method, in options.methods order
+  std::vector<MethodStageOne> stage_one;         // per method, in options.methods order
   std::vector<std::string> plots;         // paths of the figures written
   std::vector<std::string> notes;         // what was skipped and why (gnuplot missing, ...)
   double render_s = 0, run_s = 0, total_s = 0;  // wall-clock, seconds
