@@ -22,6 +22,7 @@
 #include "drogue/sim/scenario.h"
 #include "drogue/track/resize.h"
 #include "drogue/track/tracker.h"
+#include "drogue/util/image.h"
 
 namespace drogue {
 namespace {

@@ -9,6 +9,7 @@
 #include <optional>
 
 #include "drogue/util/error.h"
+#include "drogue/util/image.h"
 
 namespace drogue {
 namespace {
@@ -38,23 +39,11 @@ struct DarkBlob {
   double contrast = 0;
 };
 
-// `image` reduced by the integer `factor` (the mean of each whole factor x factor block; the
-// partial blocks of the last rows and columns are dropped, which keeps OpenCV's fast integer
-// area path): reduced pixel i covers full pixels [i f, (i + 1) f), its center at
-// (i + 0.5) f - 0.5.
-cv::Mat Reduce(const cv::Mat& image, int factor) {
-  const cv::Size size(image.cols / factor, image.rows / factor);
-  cv::Mat reduced;
-  cv::resize(image(cv::Rect(0, 0, size.width * factor, size.height * factor)), reduced, size, 0, 0,
-             cv::INTER_AREA);
-  return reduced;
-}
-
 std::vector<DarkBlob> FindDarkBlobs(const StereoModelOptions& options, const cv::Mat& roi) {
   const double sigma_px = options.blob_blur_fraction * std::min(roi.cols, roi.rows);
   const int reduction = std::max(1, static_cast<int>(sigma_px / 2));
   cv::Mat reduced, center, surround;
-  Reduce(roi, reduction).convertTo(reduced, CV_32F);
+  ReduceImage(roi, reduction).convertTo(reduced, CV_32F);
   const double sigma = std::max(0.5, sigma_px / reduction);
   cv::GaussianBlur(reduced, center, cv::Size(), sigma);
   cv::GaussianBlur(reduced, surround, cv::Size(), 3 * sigma);
@@ -243,10 +232,10 @@ std::optional<RowMatch> MatchAlongRowsCoarseToFine(const cv::Mat& patch, const c
   if (patch.cols < kMinCoarsePatchPx || patch.rows < kMinCoarsePatchPx)
     return MatchAlongRows(patch, search, first_px, last_px);
   // Full-resolution offset of the reduced template's center from the patch's, px.
-  const cv::Mat reduced_patch = Reduce(patch, 2);
+  const cv::Mat reduced_patch = ReduceImage(patch, 2);
   const double offset_px = patch.cols / 2 - (2 * (reduced_patch.cols / 2) + 0.5);
   const std::optional<RowMatch> coarse = MatchAlongRows(
-      reduced_patch, Reduce(search.rowRange(0, patch.rows), 2),
+      reduced_patch, ReduceImage(search.rowRange(0, patch.rows), 2),
       static_cast<int>(std::floor((first_px - offset_px - 0.5) / 2)),
       static_cast<int>(std::ceil((last_px - offset_px - 0.5) / 2)));
   if (coarse) {
@@ -682,8 +671,8 @@ CenterResult StereoModelCenterEstimator::Estimate(const CenterInput& input) cons
       FitOutlineEllipse(options_, roi.left, left_roi_center, roi.left.size());
   if (left_outline.success) {
     constexpr int kReduction = 8;
-    const cv::Mat left_small = Reduce(roi.left, kReduction),
-                  right_small = Reduce(roi.right, kReduction);  // the same rows
+    const cv::Mat left_small = ReduceImage(roi.left, kReduction),
+                  right_small = ReduceImage(roi.right, kReduction);  // the same rows
     // Template center column (integer, as MatchAlongRows takes it) and its search range.
     const int template_center = left_small.cols / 2;
     const std::optional<RowMatch> outline_match = MatchAlongRows(

@@ -7,6 +7,7 @@
 
 #include "drogue/detect/channel_features.h"
 #include "drogue/util/error.h"
+#include "drogue/util/image.h"
 
 namespace drogue {
 namespace {
@@ -61,18 +62,6 @@ std::unique_ptr<Detector> CreateDetector(const DetectorOptions& options) {
 
 std::string DefaultDetectorModelPath() {
   return std::string(DROGUE_DATA_DIR) + "/detector/drogue_boost.yaml.gz";
-}
-
-cv::Mat ReduceImage(const cv::Mat& image_full, int resize_scale) {
-  CheckInput(!image_full.empty(), "ReduceImage: empty image");
-  CheckInput(resize_scale >= 1, "ReduceImage: resize_scale must be >= 1");
-  const cv::Size reduced(image_full.cols / resize_scale, image_full.rows / resize_scale);
-  CheckInput(reduced.area() > 0, "ReduceImage: image smaller than resize_scale");
-  if (resize_scale == 1) return image_full;
-  cv::Mat reduced_image;
-  const cv::Rect cropped(0, 0, reduced.width * resize_scale, reduced.height * resize_scale);
-  cv::resize(image_full(cropped), reduced_image, reduced, 0, 0, cv::INTER_AREA);
-  return reduced_image;
 }
 
 std::vector<Detection> ScanImage(const BoostedModel& model, const DetectorOptions& options,

@@ -88,10 +88,4 @@ std::vector<Detection> SuppressNonMaxima(std::vector<Detection> detections, doub
 
 double IntersectionOverUnion(const cv::Rect2d& a, const cv::Rect2d& b);
 
-// The image reduced by `resize_scale` (eq. 1, track/resize.h), as the detector and the
-// tracker see it: cropped to a multiple of the scale, then averaged over scale×scale blocks
-// (cv::INTER_AREA), so that a box maps exactly by division. Throws InputError for an empty
-// image, a scale < 1 or an image smaller than the scale.
-cv::Mat ReduceImage(const cv::Mat& image_full, int resize_scale);
-
 }  // namespace drogue

@@ -12,6 +12,7 @@
 #include "drogue/sim/renderer.h"
 #include "drogue/sim/sensor.h"
 #include "drogue/util/error.h"
+#include "drogue/util/image.h"
 #include "drogue/util/progress.h"
 #include "drogue/util/timer.h"
 

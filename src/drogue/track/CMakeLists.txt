@@ -1,3 +1,3 @@
-drogue_add_module(track SRCS resize.cc tracker.cc DEPS drogue_detect drogue_util ${OpenCV_LIBS})
+drogue_add_module(track SRCS resize.cc tracker.cc DEPS drogue_util ${OpenCV_LIBS})
 drogue_add_test(track resize SRCS resize_test.cc DEPS drogue_track)
 drogue_add_test(track tracker SRCS tracker_test.cc DEPS drogue_track)

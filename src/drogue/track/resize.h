@@ -11,10 +11,9 @@
 // 5-px grid. For detection, when no box is known yet, the region is the whole image, whose
 // width (1936 px) gives 4: the detector's own option (detect/detector.h) defaults to that.
 //
-// Reduced images (ReduceImage, detect/detector.h, shared with the detector): the image is cropped to a multiple of the scale and averaged over
-// scale×scale blocks (cv::INTER_AREA), so that a box maps exactly by division:
-// box_reduced_px = box_full_px / resize_scale (cv::Rect x is the index of the first
-// column, i.e. the left edge is at x - 0.5 in the pixel-center convention of
+// Reduced images are util/image.h's ReduceImage (shared with the detector), so a box maps
+// exactly by division: box_reduced_px = box_full_px / resize_scale (cv::Rect x is the index
+// of the first column, i.e. the left edge is at x - 0.5 in the pixel-center convention of
 // camera/stereo_rig.h, and both edges scale by the same factor).
 #pragma once
 

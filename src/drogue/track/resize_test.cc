@@ -2,7 +2,7 @@
 
 #include <gtest/gtest.h>
 
-#include "drogue/detect/detector.h"
+#include "drogue/util/image.h"
 #include "drogue/util/error.h"
 
 namespace drogue {
@@ -21,7 +21,7 @@ TEST(ResizeScale, FollowsEquationOneAtItsBoundaries) {
   EXPECT_THROW(ResizeScale(-1), InputError);
 }
 
-TEST(ReduceImage, AveragesBlocksAndMapsBoxesByDivision) {
+TEST(ToReducedPx, MapsBoxesByDivisionOntoTheReducedImage) {
   cv::Mat image(1456, 1936, CV_8UC1, cv::Scalar(0));
   image(cv::Rect(400, 200, 120, 80)).setTo(200);  // a bright block aligned to the scale
   const cv::Mat reduced = ReduceImage(image, 4);
@@ -31,9 +31,6 @@ TEST(ReduceImage, AveragesBlocksAndMapsBoxesByDivision) {
   EXPECT_EQ(cv::mean(reduced(cv::Rect(box)))[0], 200);
   EXPECT_EQ(cv::countNonZero(reduced), 30 * 20);
   EXPECT_EQ(ToFullPx(box, 4), cv::Rect2d(400, 200, 120, 80));
-  // A size that is not a multiple of the scale is cropped, not stretched.
-  EXPECT_EQ(ReduceImage(image, 3).size(), cv::Size(645, 485));
-  EXPECT_THROW(ReduceImage(cv::Mat(), 2), InputError);
 }
 
 TEST(CompensateBox, ExpandsByScaleTimesGridOnEverySide) {

@@ -5,7 +5,7 @@
 
 #include <opencv2/imgproc.hpp>
 
-#include "drogue/detect/detector.h"
+#include "drogue/util/image.h"
 #include "drogue/track/resize.h"
 #include "drogue/util/error.h"
 

@@ -1,2 +1,3 @@
-drogue_add_module(util SRCS progress.cc statistics.cc DEPS)
+drogue_add_module(util SRCS progress.cc statistics.cc image.cc DEPS opencv_core opencv_imgproc)
 drogue_add_test(util statistics SRCS statistics_test.cc DEPS drogue_util)
+drogue_add_test(util image SRCS image_test.cc DEPS drogue_util)
