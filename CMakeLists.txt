@@ -34,10 +34,12 @@ set(DROGUE_DATA_DIR "${PROJECT_SOURCE_DIR}/data")
 set(DROGUE_OPENCV_SAMPLES_DIR "/usr/share/doc/opencv-doc/examples/data" CACHE PATH
     "OpenCV sample data (Debian package opencv-doc)")
 
-# Modules are layers: each links only to the ones added before it.
+# Modules are layers: each links only to the ones added before it (drogue_add_module checks
+# it; the test layers/includes checks that each includes only headers of modules it links).
+# The run-time pipeline first, then the leaves that know the ground truth or use everything:
+# the simulator, detector training, evaluation and the command.
 add_subdirectory(src/drogue/util)
 add_subdirectory(src/drogue/camera)
-add_subdirectory(src/drogue/sim)
 add_subdirectory(src/drogue/dataset)
 add_subdirectory(src/drogue/detect)
 add_subdirectory(src/drogue/track)
@@ -45,6 +47,8 @@ add_subdirectory(src/drogue/match)
 add_subdirectory(src/drogue/depth)
 add_subdirectory(src/drogue/center)
 add_subdirectory(src/drogue/pipeline)
+add_subdirectory(src/drogue/sim)
+add_subdirectory(src/drogue/training)
 add_subdirectory(src/drogue/eval)
 add_subdirectory(src/drogue/exe)
 if(DROGUE_BUILD_TESTS)
@@ -53,3 +57,7 @@ endif()
 if(DROGUE_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+drogue_add_include_check()
+
+# `cmake --graphviz=drogue.dot build` draws the module graph (cmake/CMakeGraphVizOptions.cmake).
+configure_file(cmake/CMakeGraphVizOptions.cmake CMakeGraphVizOptions.cmake COPYONLY)

@@ -4,3 +4,4 @@ target_link_libraries(drogue_bench PRIVATE
   drogue_pipeline drogue_detect drogue_track drogue_sim drogue_camera ${OpenCV_LIBS}
   benchmark::benchmark)
 drogue_set_warnings(drogue_bench)
+drogue_record_includes(drogue_bench)

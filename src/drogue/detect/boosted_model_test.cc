@@ -6,7 +6,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "drogue/detect/channel_features.h"
-#include "drogue/detect/training.h"
+#include "drogue/training/detector_training.h"
 #include "drogue/util/error.h"
 
 namespace drogue {

@@ -4,7 +4,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "drogue/detect/training.h"
+#include "drogue/training/detector_training.h"
 #include "drogue/util/error.h"
 
 namespace drogue {

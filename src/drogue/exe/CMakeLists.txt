@@ -12,6 +12,7 @@ add_executable(drogue
 )
 target_link_libraries(drogue PRIVATE
   drogue_util drogue_camera drogue_sim drogue_dataset drogue_eval drogue_match drogue_pipeline
-  drogue_detect drogue_track
+  drogue_detect drogue_track drogue_training
   CLI11::CLI11 nlohmann_json::nlohmann_json glog::glog)
 drogue_set_warnings(drogue)
+drogue_record_includes(drogue OWN exe)

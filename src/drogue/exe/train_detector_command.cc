@@ -1,5 +1,5 @@
 // `drogue train-detector`: renders the detector's training set with the simulator, trains
-// the boosted detector (detect/training.h) and writes the model; then, or with
+// the boosted detector (training/detector_training.h) and writes the model; then, or with
 // --evaluate-only for an existing model, measures it on held-out renders and photographs
 // and times detection and tracking on 1936×1456 frames.
 #include <algorithm>
@@ -11,7 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "drogue/detect/detector.h"
-#include "drogue/detect/training.h"
+#include "drogue/training/detector_training.h"
 #include "drogue/exe/commands.h"
 #include "drogue/sim/renderer.h"
 #include "drogue/sim/scenario.h"

@@ -3,5 +3,5 @@ drogue_add_module(pipeline SRCS locator.cc debug_images.cc groundtruth_box.cc se
   DEPS drogue_center drogue_depth drogue_match drogue_detect drogue_track drogue_dataset drogue_camera
        drogue_util ${OpenCV_LIBS})
 drogue_add_test(pipeline temporal_filter SRCS temporal_filter_test.cc DEPS drogue_pipeline)
-drogue_add_test(pipeline stage_one SRCS stage_one_test.cc DEPS drogue_pipeline drogue_detect)
+drogue_add_test(pipeline stage_one SRCS stage_one_test.cc DEPS drogue_pipeline drogue_training)
 drogue_add_test(pipeline locator SRCS locator_test.cc DEPS drogue_pipeline drogue_sim)

@@ -2,13 +2,13 @@
 
 #include <gtest/gtest.h>
 
-#include "drogue/detect/training.h"
+#include "drogue/training/detector_training.h"
 #include "drogue/util/error.h"
 
 namespace drogue {
 namespace {
 
-constexpr std::uint64_t kHeldOutSeed = 1000003;  // held-out renders (detect/training.h)
+constexpr std::uint64_t kHeldOutSeed = 1000003;  // held-out renders (training/detector_training.h)
 constexpr double kMinIou = 0.5;                  // a box "on" the drogue
 // KCF's box is integer in the image reduced by resize_scale (<= 4): the size it keeps is
 // the measured one to within one reduced pixel per side.

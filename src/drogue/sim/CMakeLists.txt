@@ -1,6 +1,5 @@
-# sim uses only the GroundTruthRow struct of dataset/groundtruth.h (header only, no link).
 drogue_add_module(sim SRCS drogue_model.cc probe.cc sensor.cc renderer.cc scenario.cc
-  DEPS drogue_camera drogue_util ${OpenCV_LIBS})
+  DEPS drogue_dataset drogue_camera drogue_util ${OpenCV_LIBS})
 target_compile_definitions(drogue_sim PRIVATE
   DROGUE_OPENCV_SAMPLES_DIR="${DROGUE_OPENCV_SAMPLES_DIR}")
 drogue_add_test(sim drogue_model SRCS drogue_model_test.cc DEPS drogue_sim)

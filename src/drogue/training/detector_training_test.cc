@@ -1,4 +1,4 @@
-#include "drogue/detect/training.h"
+#include "drogue/training/detector_training.h"
 
 #include <gtest/gtest.h>
 

@@ -1,0 +1,3 @@
+#pragma once
+
+#include "drogue/low/low.h"

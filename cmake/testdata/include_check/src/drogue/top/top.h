@@ -1,0 +1,4 @@
+#pragma once
+
+// Through high, top links low.
+#include "drogue/low/low.h"
