@@ -2,6 +2,7 @@ drogue_add_module(camera SRCS stereo_rig.cc calibration_io.cc rectification.cc
   calibration_import.cc chessboard_calibration.cc
   DEPS drogue_util ${OpenCV_LIBS})
 drogue_add_test(camera stereo_rig SRCS stereo_rig_test.cc DEPS drogue_camera)
+drogue_add_test(camera calibration_io SRCS calibration_io_test.cc DEPS drogue_camera)
 drogue_add_test(camera rectification SRCS rectification_test.cc DEPS drogue_camera)
 drogue_add_test(camera calibration_import SRCS calibration_import_test.cc DEPS drogue_camera)
 if(TARGET test_camera_calibration_import)

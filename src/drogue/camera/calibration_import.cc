@@ -67,24 +67,6 @@ StereoRig CheckedRig(const StereoRig& rig, const std::string& path) {
 
 // --- OpenCV stereo_calib sample ---
 
-cv::Mat ReadStorageMatrix(const cv::FileStorage& fs, const std::string& path,
-                          const std::string& key) {
-  const cv::FileNode node = fs[key];
-  CheckInput(!node.empty(), path + ": missing key " + key);
-  cv::Mat m;
-  try {
-    node >> m;
-  } catch (const cv::Exception&) {
-    throw InputError(path + ": key " + key + " is not a matrix");
-  }
-  CheckInput(!m.empty() && m.channels() == 1, path + ": key " + key + " is not a matrix");
-  m.convertTo(m, CV_64F);
-  for (int i = 0; i < static_cast<int>(m.total()); ++i) {
-    CheckInput(std::isfinite(m.at<double>(i)), path + ": key " + key + " has a non-finite value");
-  }
-  return m;
-}
-
 std::string ShapeText(const cv::Mat& m) {
   return std::to_string(m.rows) + "x" + std::to_string(m.cols);
 }

@@ -10,27 +10,16 @@
 namespace drogue {
 namespace {
 
+// The matrix under `key`, which must be rows x cols (a distortion vector may be stored as a
+// row or as a column).
 cv::Mat ReadMatrix(const cv::FileStorage& fs, const std::string& path, const std::string& key,
                    int rows, int cols) {
-  const cv::FileNode node = fs[key];
-  CheckInput(!node.empty(), path + ": missing key " + key);
-  cv::Mat m;
-  try {
-    node >> m;
-  } catch (const cv::Exception&) {
-    throw InputError(path + ": key " + key + " is not a matrix");
-  }
-  CheckInput(!m.empty(), path + ": key " + key + " is not a matrix");
-  // A distortion vector may be stored as a row or as a column.
+  cv::Mat m = ReadStorageMatrix(fs, path, key);
   if (rows == 1 && m.cols == 1) m = m.t();
   CheckInput(m.rows == rows && m.cols == cols,
              path + ": key " + key + " must be " + std::to_string(rows) + "x" +
                  std::to_string(cols) + ", found " + std::to_string(m.rows) + "x" +
                  std::to_string(m.cols));
-  m.convertTo(m, CV_64F);
-  for (int i = 0; i < rows * cols; ++i) {
-    CheckInput(std::isfinite(m.at<double>(i)), path + ": key " + key + " has a non-finite value");
-  }
   return m;
 }
 
@@ -42,6 +31,24 @@ int ReadInt(const cv::FileStorage& fs, const std::string& path, const std::strin
 }
 
 }  // namespace
+
+cv::Mat ReadStorageMatrix(const cv::FileStorage& fs, const std::string& path,
+                          const std::string& key) {
+  const cv::FileNode node = fs[key];
+  CheckInput(!node.empty(), path + ": missing key " + key);
+  cv::Mat m;
+  try {
+    node >> m;
+  } catch (const cv::Exception&) {
+    throw InputError(path + ": key " + key + " is not a matrix");
+  }
+  CheckInput(!m.empty() && m.channels() == 1, path + ": key " + key + " is not a matrix");
+  m.convertTo(m, CV_64F);
+  for (int i = 0; i < static_cast<int>(m.total()); ++i) {
+    CheckInput(std::isfinite(m.at<double>(i)), path + ": key " + key + " has a non-finite value");
+  }
+  return m;
+}
 
 cv::FileStorage OpenCalibrationStorage(const std::string& path) {
   // Checked first: OpenCV would log its own line about a missing file.

@@ -21,6 +21,13 @@ StereoRig ReadStereoRig(const std::string& path);
 // cannot be opened or parsed.
 cv::FileStorage OpenCalibrationStorage(const std::string& path);
 
+// The matrix under `key` of a FileStorage file, any shape, as CV_64F: the one matrix reader of
+// the canonical format and of the importers (calibration_import.h). Throws InputError naming
+// `path` and `key` for a missing key, a value that is not a single-channel matrix or a
+// non-finite entry.
+cv::Mat ReadStorageMatrix(const cv::FileStorage& fs, const std::string& path,
+                          const std::string& key);
+
 // Writes the canonical file. Throws InputError if the file cannot be written.
 void WriteStereoRig(const StereoRig& rig, const std::string& path);
 

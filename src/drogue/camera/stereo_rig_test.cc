@@ -1,10 +1,7 @@
 #include "drogue/camera/stereo_rig.h"
 
-#include <filesystem>
-
 #include <gtest/gtest.h>
 
-#include "drogue/camera/calibration_io.h"
 #include "drogue/util/error.h"
 
 namespace drogue {
@@ -36,29 +33,6 @@ TEST(StereoRig, CheckRejectsNonPositiveFocalLength) {
   StereoRig rig = PaperRig();
   rig.K2(1, 1) = 0;
   EXPECT_THROW(rig.Check(), InputError);
-}
-
-TEST(CalibrationIo, WriteThenReadGivesTheSameRig) {
-  const StereoRig rig = PaperRig();
-  const std::string path =
-      (std::filesystem::temp_directory_path() / "drogue_stereo_rig_test.yaml").string();
-  WriteStereoRig(rig, path);
-  const StereoRig back = ReadStereoRig(path);
-  EXPECT_EQ(back.image_size, rig.image_size);
-  EXPECT_LT(cv::norm(back.K1 - rig.K1), 1e-9);
-  EXPECT_LT(cv::norm(back.D2 - rig.D2), 1e-12);
-  EXPECT_LT(cv::norm(back.R - rig.R), 1e-12);
-  EXPECT_LT(cv::norm(back.T_mm - rig.T_mm), 1e-9);
-  std::filesystem::remove(path);
-}
-
-TEST(CalibrationIo, MissingFileIsAnInputErrorNamingIt) {
-  try {
-    ReadStereoRig("/nonexistent/calib.yaml");
-    FAIL() << "no exception";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("/nonexistent/calib.yaml"), std::string::npos);
-  }
 }
 
 }  // namespace

@@ -1,0 +1,140 @@
+#include "drogue/camera/calibration_io.h"
+
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <map>
+
+#include <gtest/gtest.h>
+
+#include "drogue/util/error.h"
+
+namespace drogue {
+namespace {
+
+namespace fs = std::filesystem;
+
+// A file of this test, removed at the end of the scope.
+class TempFile {
+ public:
+  explicit TempFile(const std::string& name)
+      : path_((fs::temp_directory_path() /
+               ("drogue_calibration_io_test_" + std::to_string(getpid()) + "_" + name))
+                  .string()) {}
+  ~TempFile() { fs::remove(path_); }
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+};
+
+// A rig whose every field differs from the defaults and has digits in all 17 places.
+StereoRig TestRig() {
+  StereoRig rig = PaperRig();
+  rig.D1 = {-0.0512345678901234, 0.0212345678901234, 1e-4 / 3, -2e-4 / 7, 0.001 / 9};
+  rig.D2 = {-0.0498765432109876, 0.0187654321098765, -1e-4 / 7, 3e-4 / 11, -0.002 / 13};
+  rig.K2(0, 1) = 0.125 / 3;  // skew
+  return rig;
+}
+
+// The canonical keys of `rig`, with `replaced` substituted and `dropped` left out.
+void WriteCanonicalWith(const StereoRig& rig, const std::string& path,
+                        const std::map<std::string, cv::Mat>& replaced,
+                        const std::string& dropped = "") {
+  std::map<std::string, cv::Mat> matrices = {
+      {"K1", cv::Mat(rig.K1)}, {"D1", cv::Mat(rig.D1).t()}, {"K2", cv::Mat(rig.K2)},
+      {"D2", cv::Mat(rig.D2).t()}, {"R", cv::Mat(rig.R)}, {"T", cv::Mat(rig.T_mm)}};
+  for (const auto& [key, m] : replaced) matrices[key] = m;
+  cv::FileStorage fs(path, cv::FileStorage::WRITE);
+  if (dropped != "image_width") fs << "image_width" << rig.image_size.width;
+  fs << "image_height" << rig.image_size.height;
+  for (const auto& [key, m] : matrices) {
+    if (key != dropped) fs << key << m;
+  }
+}
+
+// The InputError's message of ReadStereoRig(path) ("" if nothing was thrown).
+std::string ReadError(const std::string& path) {
+  try {
+    ReadStereoRig(path);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(CalibrationIo, WriteThenReadGivesTheSameRigExactly) {
+  const TempFile file("roundtrip.yaml");
+  const StereoRig rig = TestRig();
+  WriteStereoRig(rig, file.path());
+  const StereoRig back = ReadStereoRig(file.path());
+  EXPECT_EQ(back.image_size, rig.image_size);
+  EXPECT_EQ(back.K1, rig.K1);
+  EXPECT_EQ(back.D1, rig.D1);
+  EXPECT_EQ(back.K2, rig.K2);
+  EXPECT_EQ(back.D2, rig.D2);
+  EXPECT_EQ(back.R, rig.R);
+  EXPECT_EQ(back.T_mm, rig.T_mm);
+}
+
+TEST(CalibrationIo, DistortionIsReadAsARowOrAColumn) {
+  const TempFile file("column.yaml");
+  const StereoRig rig = TestRig();
+  WriteCanonicalWith(rig, file.path(), {{"D1", cv::Mat(rig.D1)}});  // 5x1
+  EXPECT_EQ(ReadStereoRig(file.path()).D1, rig.D1);
+}
+
+TEST(CalibrationIo, MissingOrIllFormedKeysThrowInputErrorNamingTheFileAndKey) {
+  const StereoRig rig = TestRig();
+  cv::Mat nan_k2 = cv::Mat(rig.K2).clone();
+  nan_k2.at<double>(0, 0) = std::nan("");
+  struct Case {
+    std::string name;
+    std::map<std::string, cv::Mat> replaced;
+    std::string dropped, expected;
+  };
+  const std::vector<Case> cases = {
+      {"no_r", {}, "R", "missing key R"},
+      {"no_width", {}, "image_width", "missing key image_width"},
+      {"k1_2x3", {{"K1", cv::Mat::eye(2, 3, CV_64F)}}, "", "key K1 must be 3x3, found 2x3"},
+      {"t_1x2", {{"T", cv::Mat::zeros(1, 2, CV_64F)}}, "", "key T must be 3x1, found 1x2"},
+      {"d2_4", {{"D2", cv::Mat::zeros(1, 4, CV_64F)}}, "", "key D2 must be 1x5, found 1x4"},
+      {"k2_nan", {{"K2", nan_k2}}, "", "key K2 has a non-finite value"},
+  };
+  for (const Case& c : cases) {
+    const TempFile file(c.name + ".yaml");
+    WriteCanonicalWith(rig, file.path(), c.replaced, c.dropped);
+    const std::string message = ReadError(file.path());
+    EXPECT_NE(message.find(file.path() + ": " + c.expected), std::string::npos)
+        << c.name << ": " << message;
+  }
+}
+
+TEST(CalibrationIo, ARigThatFailsCheckIsAnInputErrorNamingTheFile) {
+  const TempFile file("not_rotation.yaml");
+  WriteCanonicalWith(TestRig(), file.path(), {{"R", 2 * cv::Mat::eye(3, 3, CV_64F)}});
+  const std::string message = ReadError(file.path());
+  EXPECT_EQ(message.rfind(file.path() + ": ", 0), 0u) << message;
+}
+
+TEST(CalibrationIo, MissingFileIsAnInputErrorNamingIt) {
+  EXPECT_NE(ReadError("/nonexistent/calib.yaml").find("/nonexistent/calib.yaml"),
+            std::string::npos);
+  EXPECT_THROW(WriteStereoRig(TestRig(), "/nonexistent/calib.yaml"), InputError);
+}
+
+TEST(CheckImageSize, AcceptsTheRigsSizeAndNamesTheImageOtherwise) {
+  const StereoRig rig = TestRig();
+  EXPECT_NO_THROW(CheckImageSize(rig, rig.image_size, "left/000000.png"));
+  try {
+    CheckImageSize(rig, cv::Size(640, 480), "left/000000.png");
+    FAIL() << "no exception";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("left/000000.png: image is 640x480"), std::string::npos)
+        << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace drogue
