@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <sstream>
 
@@ -35,19 +36,17 @@ std::vector<GroundTruthRow> ReadGroundTruth(const std::string& path) {
   int line_number = 1;
   while (std::getline(in, line)) {
     ++line_number;
-    if (line.empty() || line == "\r") continue;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty()) continue;
     const std::string where = path + ": line " + std::to_string(line_number) + ": ";
     std::vector<double> values;
     std::stringstream fields(line);
     std::string field;
     while (std::getline(fields, field, ',')) {
-      std::size_t used = 0;
-      double value = 0;
-      try {
-        value = std::stod(field, &used);
-      } catch (const std::exception&) {
-        throw InputError(where + "'" + field + "' is not a number");
-      }
+      char* end = nullptr;
+      const double value = std::strtod(field.c_str(), &end);
+      CheckInput(!field.empty() && end == field.c_str() + field.size(),
+                 where + "'" + field + "' is not a number");
       CheckInput(std::isfinite(value), where + "non-finite value");
       values.push_back(value);
     }

@@ -22,8 +22,9 @@ struct GroundTruthRow {
 // Writes all rows with 6 decimals (0.000001 px). Throws InputError if unwritable.
 void WriteGroundTruth(const std::vector<GroundTruthRow>& rows, const std::string& path);
 
-// Reads the file; throws InputError naming the file and line for a wrong header, a line
-// with the wrong number of fields, a non-number or a non-finite value.
+// Reads the file (blank lines skipped, CRLF line ends accepted); throws InputError naming
+// the file and line for a wrong header, a line with the wrong number of fields, a
+// non-number, a non-finite value or a frame that is not a non-negative integer.
 std::vector<GroundTruthRow> ReadGroundTruth(const std::string& path);
 
 }  // namespace drogue
