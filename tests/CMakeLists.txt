@@ -7,7 +7,7 @@ if(TARGET test_e2e_eval_cli)
     DROGUE_EVAL_TESTDATA_DIR="${PROJECT_SOURCE_DIR}/src/drogue/eval/testdata")
 endif()
 
-# drogue match on OpenCV's Aloe sample pair (skipped without opencv-doc) and a missing file.
+# drogue match on OpenCV's Aloe sample pair (package opencv-doc) and a missing file.
 drogue_add_test(e2e match_cli SRCS match_cli_test.cc DEPS nlohmann_json::nlohmann_json)
 if(TARGET test_e2e_match_cli)
   add_dependencies(test_e2e_match_cli drogue)
@@ -15,7 +15,7 @@ if(TARGET test_e2e_match_cli)
 endif()
 
 # drogue calib convert|show on the paper's Bouguet fixture and a bad file; drogue calibrate on
-# OpenCV's sample chessboard pairs (skipped without opencv-doc).
+# OpenCV's sample chessboard pairs (package opencv-doc).
 drogue_add_test(e2e calib_cli SRCS calib_cli_test.cc DEPS nlohmann_json::nlohmann_json)
 if(TARGET test_e2e_calib_cli)
   add_dependencies(test_e2e_calib_cli drogue)

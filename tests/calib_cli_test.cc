@@ -1,5 +1,5 @@
 // End-to-end: the built `drogue calib convert|show` on the paper's Bouguet fixture, a bad
-// file, and `drogue calibrate` on OpenCV's sample chessboard pairs (skipped without them).
+// file, and `drogue calibrate` on OpenCV's sample chessboard pairs (package opencv-doc).
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -84,7 +84,7 @@ TEST_F(CalibCli, BadFileExitsWithStatusTwoAndOneLineNamingFileAndVariable) {
 
 TEST_F(CalibCli, ImagesOfAnotherSizeThanTheCalibrationAreRefused) {
   const std::string image = std::string(DROGUE_OPENCV_SAMPLES_DIR) + "/left01.jpg";
-  if (!fs::exists(image)) GTEST_SKIP() << image << " absent (package opencv-doc)";
+  ASSERT_TRUE(fs::exists(image)) << image << " missing (package opencv-doc)";
   const CommandRun run = Drogue("calib show " + kFixture + " --images '" + image + "'");
   EXPECT_EQ(run.exit_code, 2);
   EXPECT_NE(run.err.find("image is 640x480 but the calibration is for 1936x1456"),
@@ -94,7 +94,8 @@ TEST_F(CalibCli, ImagesOfAnotherSizeThanTheCalibrationAreRefused) {
 
 TEST_F(CalibCli, CalibratesOpenCvsSamplePairsAndWritesAReadableFile) {
   const std::string samples = DROGUE_OPENCV_SAMPLES_DIR;
-  if (!fs::exists(samples + "/left01.jpg")) GTEST_SKIP() << "opencv-doc samples absent";
+  ASSERT_TRUE(fs::exists(samples + "/left01.jpg"))
+      << samples << "/left01.jpg missing (package opencv-doc)";
   const CommandRun run = Drogue("calibrate --left '" + samples + "/left[0-9]*.jpg' --right '" +
                          samples + "/right[0-9]*.jpg' --board 9x6 --square 25 --out " +
                          Path("calib.yaml"));

@@ -18,9 +18,8 @@ namespace {
 TEST(MatchCommand, PrintsRectifiedAloeMatchesAsJsonLines) {
   const std::filesystem::path dir = DROGUE_OPENCV_SAMPLES_DIR;
   const std::filesystem::path left = dir / "aloeL.jpg", right = dir / "aloeR.jpg";
-  if (!std::filesystem::exists(left) || !std::filesystem::exists(right)) {
-    GTEST_SKIP() << "aloeL.jpg/aloeR.jpg not in " << dir << " (package opencv-doc)";
-  }
+  ASSERT_TRUE(std::filesystem::exists(left) && std::filesystem::exists(right))
+      << "aloeL.jpg/aloeR.jpg missing in " << dir << " (package opencv-doc)";
   const CommandRun run =
       RunDrogue("match " + left.string() + " " + right.string() + " --rectified");
   ASSERT_EQ(run.exit_code, 0) << run.err;

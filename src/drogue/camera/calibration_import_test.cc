@@ -191,7 +191,7 @@ TEST(OpenCvImport, RigWrittenInTheSampleFormatComesBackExactly) {
 
 TEST(OpenCvImport, ShippedSampleIntrinsicsImportWithTheGivenImageSize) {
   const std::string intrinsics = std::string(DROGUE_OPENCV_SAMPLES_DIR) + "/intrinsics.yml";
-  if (!fs::exists(intrinsics)) GTEST_SKIP() << intrinsics << " absent (package opencv-doc)";
+  ASSERT_TRUE(fs::exists(intrinsics)) << intrinsics << " missing (package opencv-doc)";
   const StereoRig rig = ImportOpenCvStereoCalib(
       intrinsics, kTestdata + "/opencv_sample_extrinsics.yml", cv::Size(640, 480));
   // M1 of the shipped file.

@@ -4,7 +4,6 @@
 
 #include <cmath>
 #include <filesystem>
-#include <optional>
 
 #include <gtest/gtest.h>
 #include <opencv2/calib3d.hpp>
@@ -30,16 +29,22 @@ struct SamplePairs {
   std::vector<std::string> left, right;
 };
 
-// The sample pairs, or nothing if the package opencv-doc is absent. The glob leaves out
-// left.jpg / right.jpg, which are unrelated images.
-std::optional<SamplePairs> FindSamplePairs() {
-  SamplePairs pairs;
+// The sample pairs (package opencv-doc). The glob leaves out left.jpg / right.jpg, which are
+// unrelated images.
+SamplePairs FindSamplePairs() {
   const std::string dir = DROGUE_OPENCV_SAMPLES_DIR;
-  if (!fs::exists(dir + "/left01.jpg")) return std::nullopt;
-  pairs.left = GlobSorted(dir + "/left[0-9]*.jpg");
-  pairs.right = GlobSorted(dir + "/right[0-9]*.jpg");
-  if (pairs.left.size() != kSamplePairs || pairs.right.size() != kSamplePairs) return std::nullopt;
-  return pairs;
+  return {GlobSorted(dir + "/left[0-9]*.jpg"), GlobSorted(dir + "/right[0-9]*.jpg")};
+}
+
+// Fails naming the directory unless all sample pairs are there.
+testing::AssertionResult AllSamplePairs(const SamplePairs& pairs) {
+  if (pairs.left.size() == kSamplePairs && pairs.right.size() == kSamplePairs) {
+    return testing::AssertionSuccess();
+  }
+  return testing::AssertionFailure()
+         << pairs.left.size() << " left and " << pairs.right.size() << " right of the "
+         << kSamplePairs << " sample pairs in " << DROGUE_OPENCV_SAMPLES_DIR
+         << " (package opencv-doc)";
 }
 
 ChessboardCalibrationOptions SampleOptions(double square_mm) {
@@ -50,11 +55,11 @@ ChessboardCalibrationOptions SampleOptions(double square_mm) {
 }
 
 TEST(ChessboardCalibration, CalibratesOpenCvsSamplePairsBelowHalfAPixelWithBaselineInSquares) {
-  const auto pairs = FindSamplePairs();
-  if (!pairs) GTEST_SKIP() << "OpenCV's sample pairs absent (package opencv-doc)";
+  const SamplePairs pairs = FindSamplePairs();
+  ASSERT_TRUE(AllSamplePairs(pairs));
   int progress_calls = 0;
   const ChessboardCalibrationResult unit = CalibrateStereoChessboard(
-      SampleOptions(1.0), pairs->left, pairs->right,
+      SampleOptions(1.0), pairs.left, pairs.right,
       [&](int index, int count, const ChessboardPair&) {
         EXPECT_EQ(index, progress_calls++);
         EXPECT_EQ(count, kSamplePairs);
@@ -84,7 +89,7 @@ TEST(ChessboardCalibration, CalibratesOpenCvsSamplePairsBelowHalfAPixelWithBasel
 
   // With 25 mm squares everything in 3D scales by 25; the image side does not change.
   const ChessboardCalibrationResult mm = CalibrateStereoChessboard(
-      SampleOptions(25.0), pairs->left, pairs->right);
+      SampleOptions(25.0), pairs.left, pairs.right);
   ASSERT_TRUE(mm.success) << mm.message;
   EXPECT_NEAR(mm.rig.BaselineMm(), 25.0 * unit.rig.BaselineMm(), 1e-3 * mm.rig.BaselineMm());
   EXPECT_NEAR(mm.rms_stereo_px, unit.rms_stereo_px, 1e-3);
@@ -92,13 +97,13 @@ TEST(ChessboardCalibration, CalibratesOpenCvsSamplePairsBelowHalfAPixelWithBasel
 }
 
 TEST(ChessboardCalibration, TooFewPairsWithTheBoardFailCleanly) {
-  const auto pairs = FindSamplePairs();
-  if (!pairs) GTEST_SKIP() << "OpenCV's sample pairs absent (package opencv-doc)";
+  const SamplePairs pairs = FindSamplePairs();
+  ASSERT_TRUE(AllSamplePairs(pairs));
   // A 7x4 board is not what the images show.
   ChessboardCalibrationOptions options = SampleOptions(25.0);
   options.board_size = cv::Size(7, 4);
-  const std::vector<std::string> left(pairs->left.begin(), pairs->left.begin() + 3);
-  const std::vector<std::string> right(pairs->right.begin(), pairs->right.begin() + 3);
+  const std::vector<std::string> left(pairs.left.begin(), pairs.left.begin() + 3);
+  const std::vector<std::string> right(pairs.right.begin(), pairs.right.begin() + 3);
   const ChessboardCalibrationResult result = CalibrateStereoChessboard(options, left, right);
   EXPECT_FALSE(result.success);
   EXPECT_EQ(result.used_pairs, 0);
@@ -107,13 +112,13 @@ TEST(ChessboardCalibration, TooFewPairsWithTheBoardFailCleanly) {
 }
 
 TEST(ChessboardCalibration, CornerSearchesBeyondTheTimeoutSkipThePair) {
-  const auto pairs = FindSamplePairs();
-  if (!pairs) GTEST_SKIP() << "OpenCV's sample pairs absent (package opencv-doc)";
+  const SamplePairs pairs = FindSamplePairs();
+  ASSERT_TRUE(AllSamplePairs(pairs));
   // No corner search of a 640x480 image ends within a nanosecond.
   ChessboardCalibrationOptions options = SampleOptions(25.0);
   options.corner_timeout_s = 1e-9;
-  const std::vector<std::string> left(pairs->left.begin(), pairs->left.begin() + 3);
-  const std::vector<std::string> right(pairs->right.begin(), pairs->right.begin() + 3);
+  const std::vector<std::string> left(pairs.left.begin(), pairs.left.begin() + 3);
+  const std::vector<std::string> right(pairs.right.begin(), pairs.right.begin() + 3);
   const ChessboardCalibrationResult result = CalibrateStereoChessboard(options, left, right);
   EXPECT_FALSE(result.success);
   for (const ChessboardPair& pair : result.pairs) {
@@ -132,17 +137,17 @@ TEST(ChessboardCalibration, BadInputThrowsInputErrorNamingTheFile) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("/nonexistent/left.png"), std::string::npos);
   }
-  const auto pairs = FindSamplePairs();
-  if (!pairs) GTEST_SKIP() << "OpenCV's sample pairs absent (package opencv-doc)";
+  const SamplePairs pairs = FindSamplePairs();
+  ASSERT_TRUE(AllSamplePairs(pairs));
   // A right image of another size than the left ones.
   const std::string small = (fs::temp_directory_path() /
                              ("drogue_chessboard_small_" + std::to_string(getpid()) + ".png"))
                                 .string();
-  cv::Mat image = cv::imread(pairs->right[0]);
+  cv::Mat image = cv::imread(pairs.right[0]);
   cv::resize(image, image, cv::Size(320, 240));
   cv::imwrite(small, image);
   try {
-    CalibrateStereoChessboard(options, {pairs->left[0]}, {small});
+    CalibrateStereoChessboard(options, {pairs.left[0]}, {small});
     FAIL() << "no exception";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find(small + ": image is 320x240"), std::string::npos)

@@ -36,9 +36,9 @@ TEST(Detector, FindsTheDrogueInHeldOutRenders) {
 TEST(Detector, ReportsNothingOnHeldOutPhotographsWithoutADrogue) {
   constexpr int kMaxFalsePositives = 0;
   for (const char* name : {"aero3.jpg", "pca_test1.jpg"}) {
-    const cv::Mat photo =
-        cv::imread(std::string(DROGUE_OPENCV_SAMPLES_DIR) + "/" + name, cv::IMREAD_GRAYSCALE);
-    if (photo.empty()) GTEST_SKIP() << name << " not installed (opencv-doc)";
+    const std::string path = std::string(DROGUE_OPENCV_SAMPLES_DIR) + "/" + name;
+    const cv::Mat photo = cv::imread(path, cv::IMREAD_GRAYSCALE);
+    ASSERT_FALSE(photo.empty()) << path << " missing (package opencv-doc)";
     // Enlarged by the detector's resize_scale, so that it scans the photo's own pixels.
     cv::Mat enlarged;
     cv::resize(photo, enlarged, {}, 4, 4, cv::INTER_NEAREST);

@@ -125,9 +125,8 @@ TEST(FilterRectifiedMatches, AgreesWithTheGroundTruthOfTheMiddleburyAloePair) {
   const cv::Mat left = cv::imread((dir / "aloeL.jpg").string(), cv::IMREAD_GRAYSCALE);
   const cv::Mat right = cv::imread((dir / "aloeR.jpg").string(), cv::IMREAD_GRAYSCALE);
   const cv::Mat truth = cv::imread((dir / "aloeGT.png").string(), cv::IMREAD_GRAYSCALE);
-  if (left.empty() || right.empty() || truth.empty()) {
-    GTEST_SKIP() << "aloeL.jpg/aloeR.jpg/aloeGT.png not in " << dir << " (package opencv-doc)";
-  }
+  ASSERT_FALSE(left.empty() || right.empty() || truth.empty())
+      << "aloeL.jpg/aloeR.jpg/aloeGT.png missing in " << dir << " (package opencv-doc)";
   const RectifiedFilterOptions filter_options;
   FeatureMatchOptions match_options;
   match_options.row_band_px = filter_options.max_row_difference_px;

@@ -327,11 +327,11 @@ TEST(MakeBackground, MissingPhotoFallsBackToASeededProceduralTexture) {
   EXPECT_GT(cv::norm(a.texture, MakeBackground(options).texture, cv::NORM_L1), 0);
 }
 
-TEST(MakeBackground, LoadsAnOpenCvSamplePhotoWhenPresent) {
+TEST(MakeBackground, LoadsAnOpenCvSamplePhoto) {
   BackgroundOptions options;
   options.image = "building.jpg";
   const Background background = MakeBackground(options);
-  if (background.message.find("not found") != std::string::npos) GTEST_SKIP() << background.message;
+  ASSERT_EQ(background.message.find("not found"), std::string::npos) << background.message;
   EXPECT_EQ(background.texture.size(), cv::Size(868, 600));
 }
 
