@@ -216,8 +216,7 @@ ChessboardCalibrationResult CalibrateStereoChessboard(const ChessboardCalibratio
   // Joint refinement (CALIB_USE_INTRINSIC_GUESS) rather than CALIB_FIX_INTRINSIC: started
   // from the mono solutions (the good start stereoCalibrate alone lacks), it lets the
   // intrinsics move with R, T so that both cameras agree on one board pose per pair, which
-  // is what triangulation relies on. It can only lower the stereo RMS; on OpenCV's 13 sample
-  // pairs: 0.4439 px against 0.4469 px with the intrinsics fixed.
+  // is what triangulation relies on. It can only lower the stereo RMS.
   cv::Mat R, T, E, F, per_pair_rms_px;
   result.rms_stereo_px = cv::stereoCalibrate(
       object_points, left_corners, right_corners, K1, D1, K2, D2, image_size, R, T, E, F,

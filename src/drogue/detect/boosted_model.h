@@ -6,9 +6,9 @@
 // minimizes Z = 2 Σ_sides sqrt(W+ W-), each leaf outputs 1/2 ln(W+ / W-), the sample
 // weights are multiplied by exp(-y h(x)). Splits are searched over features quantized to
 // 64 quantile bins (histograms: one pass over the samples per tree level). We do not use
-// cv::ml::Boost: on this machine it needs 1.3 s per depth-2 tree for 6000 samples of 512
-// features (27 s for 20 trees), which puts a bootstrapped training of ~20000 samples and 200
-// trees far beyond the budget; the histogram search trains the same model family in seconds.
+// cv::ml::Boost: its exact split search over every sample value is far too slow for a
+// bootstrapped training of ~20000 samples of 512 features and 200 trees, and the histogram
+// search trains the same model family.
 // After training, a rejection threshold after every tree turns the sum into a soft cascade
 // (Bourdev & Brandt 2005): a window whose partial score falls below cascade_threshold (the
 // constant -1 of Dollár's ACF detector) is rejected, so most background windows cost a few

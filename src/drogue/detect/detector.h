@@ -7,8 +7,8 @@
 // images, fixes its own window scan and thresholds, and gives no control over the pyramid,
 // determinism or the speed of training. We build the same kind of detector from parts we
 // control: aggregated channel features (channel_features.h, the features WaldBoost uses),
-// cv::ml::Boost (Real AdaBoost, depth-2 trees) turned into a soft cascade
-// (boosted_model.h), and our own scan: a pyramid of the reduced image in which a square
+// Real AdaBoost with depth-2 trees turned into a soft cascade (boosted_model.h), and our
+// own scan: a pyramid of the reduced image in which a square
 // window slides with a stride of `stride_px`; its central kObjectPx square is the drogue's
 // outline box (the drogue seen roughly frontally is a circle, so a square window over the
 // rim fits). Windows scoring >= score_threshold are kept, then non-maximum suppression.
@@ -37,10 +37,11 @@ struct DetectorOptions {
   double max_box_px = 900;       // largest outline box side searched, full px (≈ 0.75 m)
   double scale_step = 1.1892;    // size ratio of consecutive pyramid levels (2^(1/4))
   int stride_px = 2;             // window step, pyramid-level px
-  // Boosted score a window needs (0 = the boosting decision). Chosen for recall on 50
-  // validation renders (seed 2000003, held-out backgrounds; not the evaluation seed) of the
-  // committed model: every drogue scored >= 34.4 there, and 2 of 16 false detections
-  // scored above 20 (the highest 31.5).
+  // Boosted score a window needs (0 = the boosting decision). Chosen for recall on validation
+  // renders of the committed model, held out from training and from the evaluation: well
+  // below every drogue's score there, above most false detections (`drogue train-detector
+  // --evaluate-only --eval-seed 2000003 --eval-positives 50 --thresholds 10,20,30` gives the
+  // recall and false positives at each threshold).
   double score_threshold = 20;
   double nms_iou = 0.3;          // a box overlapping a better one above this IoU is dropped
   int max_detections = 10;       // detections returned at most, count
