@@ -17,7 +17,7 @@
 #include "drogue/center/methods.h"
 #include "drogue/center/paper_eq2.h"
 #include "drogue/detect/detector.h"
-#include "drogue/pipeline/groundtruth_box.h"
+#include "drogue/eval/groundtruth_box.h"
 #include "drogue/pipeline/locator.h"
 #include "drogue/sim/scenario.h"
 #include "drogue/track/resize.h"

@@ -11,10 +11,11 @@
 
 #include "drogue/center/estimator.h"
 #include "drogue/dataset/dataset.h"
+#include "drogue/eval/groundtruth_box.h"
 #include "drogue/eval/plot.h"
 #include "drogue/pipeline/debug_images.h"
-#include "drogue/pipeline/groundtruth_box.h"
 #include "drogue/pipeline/sequence.h"
+#include "drogue/pipeline/stage_one.h"
 #include "drogue/sim/scenario.h"
 #include "drogue/util/error.h"
 #include "drogue/util/timer.h"
@@ -264,11 +265,16 @@ ExperimentResult RunExperiment(const ExperimentOptions& options,
     for (const std::string& method : options.methods) {
       SequenceOptions sequence;
       sequence.locate.method = method;
-      sequence.box_from_groundtruth = options.box_from_groundtruth;
+      std::unique_ptr<BoxSource> boxes;
+      if (options.box_from_groundtruth) {
+        boxes = std::make_unique<GroundTruthBoxSource>(dataset);
+      } else {
+        boxes = std::make_unique<StageOne>(StageOneOptions{});
+      }
       const Timer method_timer;
       if (progress) progress("run " + method, 0, dataset.num_frames());
       DatasetSource source(dataset);
-      summaries.emplace_back(method, RunSequence(sequence, source, writer, [&](const SequenceProgress& p) {
+      summaries.emplace_back(method, RunSequence(sequence, source, *boxes, writer, [&](const SequenceProgress& p) {
                                if (progress) progress("run " + method, p.done, p.total);
                              }));
       run_s.push_back(method_timer.ElapsedMs() / 1000);

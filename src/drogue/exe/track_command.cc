@@ -7,8 +7,10 @@
 #include "drogue/dataset/dataset.h"
 #include "drogue/dataset/results.h"
 #include "drogue/exe/commands.h"
+#include "drogue/eval/groundtruth_box.h"
 #include "drogue/exe/locate_flags.h"
 #include "drogue/pipeline/sequence.h"
+#include "drogue/pipeline/stage_one.h"
 #include "drogue/util/error.h"
 #include "drogue/util/progress.h"
 
@@ -20,6 +22,7 @@ struct TrackArgs {
   std::string out = "-";
   LocateFlags flags;
   SequenceOptions sequence;
+  bool box_from_groundtruth = false;
 };
 
 void RunTrack(TrackArgs& args) {
@@ -45,10 +48,17 @@ void RunTrack(TrackArgs& args) {
     }
     source = std::make_unique<DatasetSource>(*dataset);
   }
+  std::unique_ptr<BoxSource> boxes;
+  if (args.box_from_groundtruth) {
+    CheckInput(dataset.has_value(), "track: --box-from-groundtruth needs a dataset directory");
+    boxes = std::make_unique<GroundTruthBoxSource>(*dataset);
+  } else {
+    boxes = std::make_unique<StageOne>(StageOneOptions{});
+  }
   ResultsWriter writer(args.out);
   Progress progress("track", std::max(source->num_frames(), 0));
   const SequenceSummary summary =
-      RunSequence(args.sequence, *source, writer, [&](const SequenceProgress& p) {
+      RunSequence(args.sequence, *source, *boxes, writer, [&](const SequenceProgress& p) {
         if (!p.unreadable.empty()) progress.Note("skipped: " + p.unreadable);
         progress.Update(p.done);
       });
@@ -78,7 +88,7 @@ void AddTrackCommand(CLI::App& app) {
   cmd->add_option("--right-video", args->right_video, "Right video, frame-synchronized");
   cmd->add_option("--out", args->out, "Results file (JSON lines); - for stdout")
       ->capture_default_str();
-  cmd->add_flag("--box-from-groundtruth", args->sequence.box_from_groundtruth,
+  cmd->add_flag("--box-from-groundtruth", args->box_from_groundtruth,
                 "Use a box around the ground-truth drogue instead of detection and tracking");
   cmd->add_option_function<std::string>(
       "--filter",

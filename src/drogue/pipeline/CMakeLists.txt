@@ -1,4 +1,4 @@
-drogue_add_module(pipeline SRCS locator.cc debug_images.cc groundtruth_box.cc sequence.cc stage_one.cc
+drogue_add_module(pipeline SRCS locator.cc box_source.cc debug_images.cc sequence.cc stage_one.cc
   temporal_filter.cc
   DEPS drogue_center drogue_depth drogue_match drogue_detect drogue_track drogue_dataset drogue_camera
        drogue_util ${OpenCV_LIBS})

@@ -1,10 +1,10 @@
 // The sequence runner: the whole pipeline over a stream of stereo frames (a dataset
-// directory or two videos), one results line per frame.
+// directory or two videos), one results line per frame: a frame source, stage 1 from a box
+// source (pipeline/box_source.h), stages 2-3, the optional temporal filter, per-stage times.
 #pragma once
 
 #include <functional>
 #include <memory>
-#include <optional>
 #include <string>
 #include <vector>
 
@@ -12,8 +12,8 @@
 
 #include "drogue/dataset/dataset.h"
 #include "drogue/dataset/results.h"
+#include "drogue/pipeline/box_source.h"
 #include "drogue/pipeline/locator.h"
-#include "drogue/pipeline/stage_one.h"
 #include "drogue/pipeline/temporal_filter.h"
 
 namespace drogue {
@@ -27,8 +27,6 @@ class FrameSource {
   virtual int num_frames() const = 0;
   // The next frame (frame.error says why it could not be read); false at the end.
   virtual bool Next(Dataset::Frame& frame) = 0;
-  // Ground truth of a frame, where the source has it.
-  virtual std::optional<GroundTruthRow> GroundTruthFor(int id) const = 0;
 };
 
 // The frames of a dataset directory, in frame order.
@@ -38,9 +36,6 @@ class DatasetSource : public FrameSource {
   const StereoRig& rig() const override { return dataset_.rig(); }
   int num_frames() const override { return dataset_.num_frames(); }
   bool Next(Dataset::Frame& frame) override;
-  std::optional<GroundTruthRow> GroundTruthFor(int id) const override {
-    return dataset_.GroundTruthFor(id);
-  }
 
  private:
   const Dataset& dataset_;
@@ -57,7 +52,6 @@ class VideoPairSource : public FrameSource {
   const StereoRig& rig() const override { return rig_; }
   int num_frames() const override { return num_frames_; }
   bool Next(Dataset::Frame& frame) override;
-  std::optional<GroundTruthRow> GroundTruthFor(int) const override { return std::nullopt; }
   // Non-empty when the two videos report different frame counts.
   const std::string& length_message() const { return length_message_; }
 
@@ -72,12 +66,6 @@ class VideoPairSource : public FrameSource {
 
 struct SequenceOptions {
   LocateOptions locate;
-  StageOneOptions stage_one;
-  // Stage 1 replaced by a box around the ground-truth drogue (pipeline/groundtruth_box.h):
-  // runs stages 2-3 alone. Needs ground truth.
-  bool box_from_groundtruth = false;
-  double groundtruth_outline_diameter_mm = 240;  // of that box's circle, mm
-  double groundtruth_depth_mm = 120;             // rim plane to center, mm
   // Constant-velocity Kalman filter on the 3D center and axis (methods that give 3D); the
   // results' method is then "<method>+kalman".
   bool filter = false;
@@ -89,6 +77,19 @@ struct SequenceOptions {
 struct StageTiming {
   double median_ms = 0;
   double p95_ms = 0;
+};
+
+// The per-stage times of a run's frames, summarized per stage.
+class StageTimes {
+ public:
+  // Adds one frame's times (stage -> ms).
+  void Add(const std::vector<std::pair<std::string, double>>& timing_ms);
+  // Median and 95th percentile per stage in pipeline order: stage 1 (detect, track, retry)
+  // first, "total" last, the others in the order first seen.
+  std::vector<std::pair<std::string, StageTiming>> Summary() const;
+
+ private:
+  std::vector<std::pair<std::string, std::vector<double>>> times_ms_;
 };
 
 struct SequenceSummary {
@@ -106,11 +107,11 @@ struct SequenceProgress {
   std::string unreadable;    // why this frame could not be read ("" when it was read)
 };
 
-// Runs the pipeline on every frame of `source`, writing one line per frame to `writer` (a
-// frame that cannot be read is written as lost with the reason, and the run goes on);
-// `on_frame` is called after each frame.
+// Runs the pipeline on every frame of `source`, stage 1 by `boxes`, writing one line per
+// frame to `writer` (a frame that cannot be read is written as lost with the reason, and
+// the run goes on); `on_frame` is called after each frame.
 SequenceSummary RunSequence(const SequenceOptions& options, FrameSource& source,
-                            ResultsWriter& writer,
+                            BoxSource& boxes, ResultsWriter& writer,
                             const std::function<void(const SequenceProgress&)>& on_frame = {});
 
 }  // namespace drogue

@@ -15,6 +15,11 @@ DetectorOptions ScanOptions(const StageOneOptions& options) {
   return scan;
 }
 
+// The time of a located frame's stages ("total"), ms.
+double TotalMs(const LocateResult& located) {
+  return located.timing_ms.empty() ? 0 : located.timing_ms.back().second;
+}
+
 }  // namespace
 
 void StageOneOptions::Check() const {
@@ -79,6 +84,54 @@ std::string StageOne::Found(const cv::Mat& left_gray_full, const cv::Rect2d& box
   if (!measured_outline_px) return "";
   const CorrectResult corrected = tracker_.Correct(*measured_outline_px);
   return corrected.accepted ? "" : "track: " + corrected.message;
+}
+
+LocatedFrame StageOne::Locate(const Locator& locator, const Dataset::Frame& frame) {
+  LocatedFrame out;
+  auto note = [&](const std::string& part) {
+    if (!part.empty()) out.message += (out.message.empty() ? "" : "; ") + part;
+  };
+  double retry_ms = 0;
+  auto finish = [&]() {
+    if (retry_ms > 0) out.stage_one_ms.emplace_back("retry", retry_ms);
+    depth_hint_mm_.reset();
+    if (out.located && out.located->success && out.located->center.center_in_left_mm) {
+      depth_hint_mm_ = out.located->center.center_in_left_mm->z;
+    }
+    return std::move(out);
+  };
+  const TrackStep tracked = Track(frame.left);
+  if (tracked.ms > 0) out.stage_one_ms.emplace_back("track", tracked.ms);
+  note(tracked.message);
+  std::optional<LocateResult>& located = out.located;
+  if (tracked.box_full_px) {
+    located = locator.Locate(frame.left, frame.right, *tracked.box_full_px, depth_hint_mm_);
+    if (located->success) {
+      note(Found(frame.left, *tracked.box_full_px, located->center.outline_box_px));
+      return finish();
+    }
+    Lost();
+    note("tracked box: " + located->message);
+  }
+  const DetectStep detected = Detect(frame.left);
+  out.detector_ran = true;
+  out.stage_one_ms.emplace_back("detect", detected.ms);
+  note(detected.message);
+  for (const Candidate& candidate : detected.candidates) {
+    if (located) retry_ms += TotalMs(*located);  // the attempt this one replaces
+    located = locator.Locate(frame.left, frame.right, candidate.box_full_px);
+    if (Verifies(candidate, located->success, located->center.confidence)) {
+      note(Found(frame.left, candidate.box_full_px, located->center.outline_box_px));
+      return finish();
+    }
+    if (located->success) {  // a weak candidate that stages 2-3 are not sure enough of
+      located->success = false;
+      located->message = "weak detection (score " + cv::format("%.1f", candidate.score) +
+                         ") not confirmed: confidence " +
+                         cv::format("%.2f", located->center.confidence);
+    }
+  }
+  return finish();
 }
 
 }  // namespace drogue

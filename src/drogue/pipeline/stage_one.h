@@ -1,24 +1,29 @@
 // Stage 1 of the paper (section 2.1) in the per-frame loop: detect the drogue when not
-// tracking, track it with KCF otherwise; stages 2-3 verify every box (pipeline/sequence.h).
+// tracking, track it with KCF otherwise; stages 2-3 verify every box.
 //
 // Beyond the paper, detection is verified rather than trusted: the detector's windows are
-// candidates, best first, and the sequence runner runs stages 2-3 on up to max_candidates of
-// them until one holds the drogue. A strong candidate (boosted score >= the detector's
-// score_threshold) counts when stages 2-3 succeed; a weak one (weak_score_threshold <= score
-// < score_threshold, a drogue the detector is unsure of: far, blurred, unusual light) only
-// when they succeed with confidence >= weak_min_confidence. The verified box starts the
-// tracker; after each frame the drogue's outline measured by stages 2-3 (where the method
-// measures it) corrects the tracker's box, so that the box follows the drogue's scale.
-// A frame with no verified drogue is "lost", never a guess.
+// candidates, best first, and stages 2-3 run on up to max_candidates of them until one
+// holds the drogue. A strong candidate (boosted score >= the detector's score_threshold)
+// counts when stages 2-3 succeed; a weak one (weak_score_threshold <= score <
+// score_threshold, a drogue the detector is unsure of: far, blurred, unusual light) only
+// when they succeed with confidence >= weak_min_confidence, since false windows also score
+// in that range. The verified box starts the tracker; after each frame the drogue's
+// outline measured by stages 2-3 (where the method measures it) corrects the tracker's
+// box, so that the box follows the drogue's scale. A frame with no verified drogue is
+// "lost", never a guess.
 #pragma once
 
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include <opencv2/core.hpp>
 
+#include "drogue/dataset/dataset.h"
 #include "drogue/detect/detector.h"
+#include "drogue/pipeline/box_source.h"
+#include "drogue/pipeline/locator.h"
 #include "drogue/track/tracker.h"
 
 namespace drogue {
@@ -26,9 +31,6 @@ namespace drogue {
 struct StageOneOptions {
   DetectorOptions detector;          // its score_threshold makes a candidate strong
   TrackerOptions tracker;
-  // Chosen on the committed model's validation renders (detect/detector.h): drogues scored
-  // >= 34.4 there, the hard suite's farthest ones down to 13; false windows reach 31.5, so
-  // weak candidates need the confirmation below.
   double weak_score_threshold = 8;   // lowest boosted score of a candidate
   double weak_min_confidence = 0.6;  // stages 2-3 confidence a weak candidate needs, [0, 1]
   int max_candidates = 3;            // candidates verified per frame at most, count
@@ -54,11 +56,20 @@ struct DetectStep {
   double ms = 0;
 };
 
-class StageOne {
+// Stage 1 of a stream of frames; a new one is not tracking, so its first Locate detects.
+class StageOne : public BoxSource {
  public:
   // Throws InputError naming the field for bad options, or for an unreadable model.
   explicit StageOne(const StageOneOptions& options);
 
+  // The frame's drogue: the tracked box first, with the last frame's center depth as the
+  // hint that narrows the right ROI (LocateOptions::depth_hint_tolerance); when stages 2-3
+  // find no drogue in it, or nothing is tracked, the detector's candidates in turn (no
+  // hint) until one is verified. Attempts of stages 2-3 other than the one returned are
+  // timed as "retry".
+  LocatedFrame Locate(const Locator& locator, const Dataset::Frame& frame) override;
+
+  // The parts of Locate.
   bool tracking() const { return tracker_.tracking(); }
   // Tracks the drogue into this frame (8-bit gray, full resolution); no box when not tracking.
   TrackStep Track(const cv::Mat& left_gray_full);
@@ -78,6 +89,7 @@ class StageOne {
   StageOneOptions options_;
   std::unique_ptr<Detector> detector_;
   DrogueTracker tracker_;
+  std::optional<double> depth_hint_mm_;  // the last frame's center depth, while it is found
 };
 
 }  // namespace drogue

@@ -1,11 +1,13 @@
 // A box around the ground-truth drogue, for running stages 2-3 without stage 1
-// (`drogue track --box-from-groundtruth`).
+// (`drogue track --box-from-groundtruth`, `drogue experiment --box-from-groundtruth`).
 #pragma once
 
 #include <opencv2/core.hpp>
 
 #include "drogue/camera/stereo_rig.h"
+#include "drogue/dataset/dataset.h"
 #include "drogue/dataset/groundtruth.h"
+#include "drogue/pipeline/box_source.h"
 
 namespace drogue {
 
@@ -15,5 +17,17 @@ namespace drogue {
 // rim, 120 mm deep) with the simulator's 20 mm rim annulus.
 cv::Rect2d GroundTruthBox(const StereoRig& rig, const GroundTruthRow& truth,
                           double outline_diameter_mm = 240, double depth_mm = 120);
+
+// Stage 1 replaced by the ground truth of `dataset`: a frame's box is GroundTruthBox (with
+// its defaults) within the image; a frame without ground truth, or whose box lies outside
+// the image, has no box.
+class GroundTruthBoxSource : public BoxSource {
+ public:
+  explicit GroundTruthBoxSource(const Dataset& dataset) : dataset_(dataset) {}
+  LocatedFrame Locate(const Locator& locator, const Dataset::Frame& frame) override;
+
+ private:
+  const Dataset& dataset_;
+};
 
 }  // namespace drogue

@@ -1,4 +1,4 @@
-#include "drogue/pipeline/groundtruth_box.h"
+#include "drogue/eval/groundtruth_box.h"
 
 #include <cmath>
 
@@ -25,6 +25,21 @@ cv::Rect2d GroundTruthBox(const StereoRig& rig, const GroundTruthRow& truth,
   // Box x, y are the first column and row indices: the outline's extreme pixels.
   return {std::floor(b.x), std::floor(b.y), std::ceil(b.br().x) - std::floor(b.x) + 1,
           std::ceil(b.br().y) - std::floor(b.y) + 1};
+}
+
+LocatedFrame GroundTruthBoxSource::Locate(const Locator& locator, const Dataset::Frame& frame) {
+  LocatedFrame out;
+  const std::optional<GroundTruthRow> truth = dataset_.GroundTruthFor(frame.id);
+  const cv::Size size = locator.rig().image_size;
+  const cv::Rect2d box = truth ? GroundTruthBox(locator.rig(), *truth) &
+                                     cv::Rect2d(0, 0, size.width, size.height)
+                               : cv::Rect2d();
+  if (box.area() > 0) {
+    out.located = locator.Locate(frame.left, frame.right, box);
+  } else {
+    out.message = "frame " + std::to_string(frame.id) + ": no ground truth for the box";
+  }
+  return out;
 }
 
 }  // namespace drogue
