@@ -5,3 +5,4 @@ drogue_add_module(pipeline SRCS locator.cc box_source.cc debug_images.cc sequenc
 drogue_add_test(pipeline temporal_filter SRCS temporal_filter_test.cc DEPS drogue_pipeline)
 drogue_add_test(pipeline stage_one SRCS stage_one_test.cc DEPS drogue_pipeline drogue_detect)
 drogue_add_test(pipeline locator SRCS locator_test.cc DEPS drogue_pipeline drogue_sim)
+drogue_add_test(pipeline sequence SRCS sequence_test.cc DEPS drogue_pipeline drogue_sim)
