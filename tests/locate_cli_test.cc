@@ -1,5 +1,6 @@
-// End-to-end: `drogue render` a smoke dataset, then `drogue locate` (with the detector, no
-// box) and `drogue track` on it find the ground-truth center; bad input exits with 2.
+// End-to-end: `drogue render` a smoke dataset, then `drogue locate` (with stage 1, no box)
+// and `drogue track` on it find the ground-truth center, and the same one on the same
+// frame; bad input exits with 2.
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -18,6 +19,9 @@ namespace fs = std::filesystem;
 
 // The default method's error on a smoke frame is ~0.02 px; 0.2 px leaves room for noise.
 constexpr double kCenterTolerancePx = 0.2;
+// locate and track run the same stage 1 and stages 2-3 on the first frame of a track: the
+// same computation on the same pixels, and JSON numbers read back exactly.
+constexpr double kSameCenterTolerancePx = 1e-9;
 
 class LocateCli : public ::testing::Test {
  protected:
@@ -62,6 +66,24 @@ TEST_F(LocateCli, TracksEveryFrameOfTheDataset) {
     ++count;
   }
   EXPECT_EQ(count, dataset.num_frames());
+}
+
+TEST_F(LocateCli, LocateWithoutABoxAndTrackGiveTheSameCenter) {
+  const CommandRun located = RunDrogue("locate --calib " + (dir_ / "calib.yaml").string() +
+                                       " --left " + Frame("left") + " --right " + Frame("right"));
+  ASSERT_EQ(located.exit_code, 0) << located.err;
+  const nlohmann::json l = nlohmann::json::parse(located.out);
+  ASSERT_EQ(l["status"], "ok") << located.out;
+  const CommandRun tracked = RunDrogue("track " + dir_.string());
+  ASSERT_EQ(tracked.exit_code, 0) << tracked.err;
+  const nlohmann::json t = nlohmann::json::parse(tracked.out.substr(0, tracked.out.find('\n')));
+  ASSERT_EQ(t["frame"], 0);
+  ASSERT_EQ(t["status"], "ok") << tracked.out;
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_NEAR(l["center_px"][i].get<double>(), t["center_px"][i].get<double>(),
+                kSameCenterTolerancePx);
+  }
+  EXPECT_EQ(l["box"], t["box"]);
 }
 
 TEST_F(LocateCli, RejectsABadBoxAndAMissingImageWithExitTwo) {
