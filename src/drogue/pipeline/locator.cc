@@ -8,6 +8,46 @@
 #include "drogue/util/timer.h"
 
 namespace drogue {
+namespace {
+
+// The ROI pair's options, the depth range narrowed to the hint's within the searched range
+// (LocateOptions::depth_hint_tolerance); unchanged without a hint or with one outside it.
+RoiPairOptions HintedRoiOptions(const LocateOptions& options,
+                                const std::optional<double>& depth_hint_mm) {
+  RoiPairOptions roi = options.roi;
+  if (!(depth_hint_mm && *depth_hint_mm > 0)) return roi;
+  const double t = 1 + options.depth_hint_tolerance;
+  const double low = options.roi.min_depth_mm, high = options.roi.max_depth_mm;
+  roi.min_depth_mm = std::clamp(*depth_hint_mm / t, low, high);
+  roi.max_depth_mm = std::clamp(*depth_hint_mm * t, low, high);
+  return roi.max_depth_mm > roi.min_depth_mm ? roi : options.roi;
+}
+
+// The stereo filter of the ROI pair's matches, with the pair's disparity range. It works in
+// one column frame for both images, starting at the right ROI's first column, so that its
+// x1 - x2 is the true disparity: the left ROI is placed at its offset on a canvas of that
+// frame.
+RectifiedFilterResult FilterInColumnFrame(const RectifiedFilterOptions& options,
+                                          const RoiPair& roi, const FeatureMatchResult& matches) {
+  const cv::Rect& left_rect = roi.left_roi_rect_px;
+  const cv::Rect& right_rect = roi.right_roi_rect_px;
+  const int offset = left_rect.x - right_rect.x;
+  cv::Mat left_canvas(left_rect.height, std::max(offset + left_rect.width, right_rect.width),
+                      CV_8UC1, cv::Scalar(0));
+  roi.left.copyTo(left_canvas(cv::Rect(offset, 0, left_rect.width, left_rect.height)));
+  cv::Mat right_canvas(left_rect.height, left_canvas.cols, CV_8UC1, cv::Scalar(0));
+  roi.right.copyTo(right_canvas(cv::Rect(0, 0, right_rect.width, right_rect.height)));
+  std::vector<PointMatch> framed;
+  for (const PointMatch& m : matches.matches) {
+    framed.push_back({m.point1_px + cv::Point2d(offset, 0), m.point2_px});
+  }
+  RectifiedFilterOptions stereo = options;
+  stereo.min_disparity_px = roi.min_disparity_px;
+  stereo.max_disparity_px = roi.max_disparity_px;
+  return FilterRectifiedMatches(stereo, left_canvas, right_canvas, framed);
+}
+
+}  // namespace
 
 void LocateOptions::Check() const {
   compensation.Check();
@@ -58,15 +98,8 @@ void Locator::RunStages(const cv::Mat& left_raw, const cv::Mat& right_raw,
                           rig_.image_size)
           : (box_raw_px & image);
   if (estimator_->NeedsRoiPair()) {
-    RoiPairOptions roi = options_.roi;
-    if (depth_hint_mm && *depth_hint_mm > 0) {
-      const double t = 1 + options_.depth_hint_tolerance;
-      const double low = options_.roi.min_depth_mm, high = options_.roi.max_depth_mm;
-      roi.min_depth_mm = std::clamp(*depth_hint_mm / t, low, high);
-      roi.max_depth_mm = std::clamp(*depth_hint_mm * t, low, high);
-      if (roi.max_depth_mm <= roi.min_depth_mm) roi = options_.roi;  // hint outside the range
-    }
-    out.roi = MakeRoiPair(roi, rig_, rect_, left_raw, right_raw, out.roi_box_raw_px, &maps_);
+    out.roi = MakeRoiPair(HintedRoiOptions(options_, depth_hint_mm), rig_, rect_, left_raw,
+                          right_raw, out.roi_box_raw_px, &maps_);
     lap("roi");
   }
   const cv::Mat empty;
@@ -87,30 +120,14 @@ void Locator::RunStages(const cv::Mat& left_raw, const cv::Mat& right_raw,
       out.message = "match: " + out.matches.message;
       return;
     }
-    // The stereo filter works in one column frame for both images, starting at the right
-    // ROI's first column, so that its x1 - x2 is the true disparity: the left ROI is placed
-    // at its offset on a canvas of that frame.
-    const cv::Rect& left_rect = out.roi.left_roi_rect_px;
-    const cv::Rect& right_rect = out.roi.right_roi_rect_px;
-    const int offset = left_rect.x - right_rect.x;
-    cv::Mat left_canvas(left_rect.height, std::max(offset + left_rect.width, right_rect.width),
-                        CV_8UC1, cv::Scalar(0));
-    out.roi.left.copyTo(left_canvas(cv::Rect(offset, 0, left_rect.width, left_rect.height)));
-    cv::Mat right_canvas(left_rect.height, left_canvas.cols, CV_8UC1, cv::Scalar(0));
-    out.roi.right.copyTo(right_canvas(cv::Rect(0, 0, right_rect.width, right_rect.height)));
-    std::vector<PointMatch> framed;
-    for (const PointMatch& m : out.matches.matches) {
-      framed.push_back({m.point1_px + cv::Point2d(offset, 0), m.point2_px});
-    }
-    RectifiedFilterOptions stereo = options_.stereo;
-    stereo.min_disparity_px = out.roi.min_disparity_px;
-    stereo.max_disparity_px = out.roi.max_disparity_px;
-    out.stereo = FilterRectifiedMatches(stereo, left_canvas, right_canvas, framed);
+    out.stereo = FilterInColumnFrame(options_.stereo, out.roi, out.matches);
     lap("stereo");
     if (!out.stereo.success) {
       out.message = "stereo: " + out.stereo.message;
       return;
     }
+    const cv::Rect& left_rect = out.roi.left_roi_rect_px;
+    const cv::Rect& right_rect = out.roi.right_roi_rect_px;
     std::vector<RectifiedMatch> rectified;
     const cv::Point2d frame_origin(right_rect.x, left_rect.y);
     for (const PointMatch& m : out.stereo.matches) {
