@@ -17,7 +17,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// The default method's error on a smoke frame is ~0.02 px; 0.2 px leaves room for noise.
+// Above stereo-model's bound on a noisy render at 2 m (kNoisyTolerancePx of
+// center/stereo_model_test.cc): the smoke frames are such renders, boxed by stage 1.
 constexpr double kCenterTolerancePx = 0.2;
 // locate and track run the same stage 1 and stages 2-3 on the first frame of a track: the
 // same computation on the same pixels, and JSON numbers read back exactly.

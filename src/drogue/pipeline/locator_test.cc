@@ -9,8 +9,8 @@
 namespace drogue {
 namespace {
 
-// stereo-model on a noisy render at 2 m is within ~0.05 px (center/stereo_model_test.cc);
-// 0.15 px leaves 3 sigma.
+// stereo-model's bound on a noisy render at 2 m (kNoisyTolerancePx of
+// center/stereo_model_test.cc).
 constexpr double kCenterTolerancePx = 0.15;
 
 struct Scene {
