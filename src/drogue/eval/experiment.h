@@ -44,7 +44,7 @@ struct ExperimentOptions {
   int frames_per_group = 10;    // frames sampled from each group, 1..kExperimentGroupSize
   std::uint64_t seed = 1;       // of the scenario (noise, random poses)
   std::string out_dir;          // OUT: data/, results.jsonl, experiment.json, plots
-  // Stage 1 replaced by the ground-truth box (SequenceOptions::box_from_groundtruth);
+  // Stage 1 replaced by the ground-truth box (GroundTruthBoxSource, eval/groundtruth_box.h);
   // off by default: the full pipeline, detection and tracking included.
   bool box_from_groundtruth = false;
   bool plots = true;            // write the PNG figures (gnuplot for the charts)
