@@ -178,7 +178,7 @@ TEST(StereoModelCenter, IsRegisteredAsAMethodThatNeedsNoDepth) {
 
 TEST(StereoModelOptions, RejectsAnOutOfRangeField) {
   StereoModelOptions options;
-  options.num_rays = 3;
+  options.hole.num_rays = 3;
   EXPECT_THROW(options.Check(), InputError);
 }
 

@@ -1,0 +1,223 @@
+#include "drogue/center/circle_fit_3d.h"
+
+#include <ceres/ceres.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <utility>
+
+#include "drogue/util/error.h"
+
+namespace drogue {
+namespace {
+
+// Residual of one edge point for the circle (center C, plane normal (tilt_x, tilt_y, 1),
+// radius r): the in-plane distance of the ray's plane crossing from the circle, scaled to
+// pixels by f / Z.
+struct CircleEdgeResidual {
+  CircleEdgeResidual(const cv::Vec3d& origin, const cv::Vec3d& ray, double focal_px)
+      : origin_(origin), ray_(ray), focal_px_(focal_px) {}
+
+  template <typename T>
+  bool operator()(const T* center, const T* tilt, const T* radius, T* residual) const {
+    const T n[3] = {tilt[0], tilt[1], T(1)};
+    T to_center[3], num = T(0), den = T(0);
+    for (int i = 0; i < 3; ++i) {
+      to_center[i] = center[i] - origin_[i];
+      num += n[i] * to_center[i];
+      den += n[i] * ray_[i];
+    }
+    const T t = num / den;
+    T squared = T(0);
+    for (int i = 0; i < 3; ++i) {
+      const T offset = t * ray_[i] - to_center[i];
+      squared += offset * offset;
+    }
+    residual[0] = (ceres::sqrt(squared) - radius[0]) * focal_px_ / (origin_[2] + t * ray_[2]);
+    return true;
+  }
+
+  cv::Vec3d origin_, ray_;
+  double focal_px_;
+};
+
+// The problem of FitCircle3d: its parameters, one residual per edge point and its block.
+struct CircleProblem {
+  std::array<double, 3> center;
+  std::array<double, 2> tilt = {0, 0};
+  double radius = 0;
+  ceres::Problem problem;
+  std::vector<CircleEdgeResidual> residuals;
+  std::vector<ceres::ResidualBlockId> blocks;
+};
+
+void AddEdgePoints(const Rectification& rect, const std::vector<cv::Point2d>& points_px,
+                   const cv::Vec3d& origin, double huber_px, CircleProblem& p) {
+  for (const cv::Point2d& q : points_px) {
+    const cv::Vec3d ray((q.x - rect.cx_px) / rect.focal_px, (q.y - rect.cy_px) / rect.focal_px, 1);
+    p.residuals.emplace_back(origin, ray, rect.focal_px);
+    p.blocks.push_back(p.problem.AddResidualBlock(
+        new ceres::AutoDiffCostFunction<CircleEdgeResidual, 1, 3, 2, 1>(
+            new CircleEdgeResidual(origin, ray, rect.focal_px)),
+        new ceres::HuberLoss(huber_px), p.center.data(), p.tilt.data(), &p.radius));
+  }
+}
+
+// Solves `p`; points the Huber loss only down-weights would still pull the circle, so after a
+// fit those beyond max(2 Huber scales, 4.5 median residuals) leave the problem and it is
+// solved again. The inliers' count and sum of squared residuals; converged is false when a
+// solve does not converge.
+struct InlierFit {
+  bool converged = false;
+  int num_points = 0;
+  double sum_squares = 0;
+};
+
+InlierFit SolveWithoutOutliers(const CircleFit3dOptions& options, CircleProblem& p) {
+  ceres::Solver::Options solver_options;
+  solver_options.linear_solver_type = ceres::DENSE_QR;
+  solver_options.max_num_iterations = 100;
+  solver_options.parameter_tolerance = options.parameter_tolerance;
+  solver_options.logging_type = ceres::SILENT;
+  constexpr int kOutlierRounds = 2;
+  std::vector<bool> inlier(p.residuals.size(), true);
+  InlierFit fit;
+  for (int round = 0;; ++round) {
+    ceres::Solver::Summary summary;
+    ceres::Solve(solver_options, &p.problem, &summary);
+    if (summary.termination_type != ceres::CONVERGENCE) return fit;
+    std::vector<double> abs_residuals;
+    for (const CircleEdgeResidual& residual : p.residuals) {
+      double value = 0;
+      residual(p.center.data(), p.tilt.data(), &p.radius, &value);
+      abs_residuals.push_back(std::abs(value));
+    }
+    std::vector<double> sorted;
+    for (size_t i = 0; i < p.residuals.size(); ++i) {
+      if (inlier[i]) sorted.push_back(abs_residuals[i]);
+    }
+    std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+    const double max_residual = std::max(2 * options.huber_px, 4.5 * sorted[sorted.size() / 2]);
+    bool changed = false;
+    fit.sum_squares = 0;
+    fit.num_points = 0;
+    for (size_t i = 0; i < p.residuals.size(); ++i) {
+      if (inlier[i] && (abs_residuals[i] > max_residual) && round < kOutlierRounds) {
+        p.problem.RemoveResidualBlock(p.blocks[i]);
+        inlier[i] = false;
+        changed = true;
+      }
+      if (inlier[i]) {
+        fit.sum_squares += abs_residuals[i] * abs_residuals[i];
+        ++fit.num_points;
+      }
+    }
+    if (!changed || fit.num_points < 12) break;
+  }
+  fit.converged = true;
+  return fit;
+}
+
+// Sets out.center_covariance_mm2 and out.normal_sigma_deg from Ceres's covariance of the
+// solved `p` scaled by `residual_variance`; false when there is none.
+bool SetCovariance(double residual_variance, CircleProblem& p, CircleFit3d& out) {
+  ceres::Covariance::Options covariance_options;
+  covariance_options.algorithm_type = ceres::DENSE_SVD;
+  covariance_options.null_space_rank = -1;
+  ceres::Covariance covariance(covariance_options);
+  const std::vector<std::pair<const double*, const double*>> blocks_wanted = {
+      {p.center.data(), p.center.data()}, {p.tilt.data(), p.tilt.data()}};
+  double c[9], t[4];
+  if (!covariance.Compute(blocks_wanted, &p.problem) ||
+      !covariance.GetCovarianceBlock(p.center.data(), p.center.data(), c) ||
+      !covariance.GetCovarianceBlock(p.tilt.data(), p.tilt.data(), t)) {
+    return false;
+  }
+  out.center_covariance_mm2 = cv::Matx33d(c) * residual_variance;
+  // The normal n = v / |v|, v = (tilt_x, tilt_y, 1): dn = (I - n n^T) / |v| dv; its largest
+  // variance is the worst direction's squared angle.
+  const cv::Vec3d v(p.tilt[0], p.tilt[1], 1);
+  const cv::Matx33d projector = (cv::Matx33d::eye() - out.normal_rect * out.normal_rect.t()) *
+                                (1 / cv::norm(v));
+  const cv::Matx32d d_normal_d_tilt(projector(0, 0), projector(0, 1), projector(1, 0),
+                                    projector(1, 1), projector(2, 0), projector(2, 1));
+  const cv::Matx33d normal_covariance =
+      d_normal_d_tilt * cv::Matx22d(t) * d_normal_d_tilt.t() * residual_variance;
+  cv::Vec3d eigenvalues;
+  cv::eigen(normal_covariance, eigenvalues);
+  out.normal_sigma_deg = std::sqrt(std::max(0.0, eigenvalues[0])) * 180 / CV_PI;
+  return true;
+}
+
+}  // namespace
+
+void CircleFit3dOptions::Check() const {
+  CheckInput(std::isfinite(huber_px) && huber_px > 0, "circle fit: huber_px must be positive");
+  CheckInput(std::isfinite(parameter_tolerance) && parameter_tolerance > 0,
+             "circle fit: parameter_tolerance must be positive");
+}
+
+CircleFit3d FitCircle3d(const CircleFit3dOptions& options, const Rectification& rect,
+                        const std::vector<cv::Point2d>& left_px,
+                        const std::vector<cv::Point2d>& right_px,
+                        const cv::Vec3d& initial_center_rect_mm, double initial_radius_mm) {
+  options.Check();
+  CircleFit3d out;
+  CircleProblem p;
+  p.center = {initial_center_rect_mm[0], initial_center_rect_mm[1], initial_center_rect_mm[2]};
+  p.radius = initial_radius_mm;
+  AddEdgePoints(rect, left_px, cv::Vec3d(0, 0, 0), options.huber_px, p);
+  AddEdgePoints(rect, right_px, cv::Vec3d(rect.baseline_mm, 0, 0), options.huber_px, p);
+  if (p.residuals.size() < 12) {
+    out.message = "too few edge points for a 3D circle";
+    return out;
+  }
+  const InlierFit fit = SolveWithoutOutliers(options, p);
+  if (!fit.converged) {
+    out.message = "3D circle fit did not converge";
+    return out;
+  }
+  if (fit.num_points < 12) {
+    out.message = "too few inlier edge points for a 3D circle";
+    return out;
+  }
+  out.num_inliers = fit.num_points;
+  out.rms_px = std::sqrt(fit.sum_squares / fit.num_points);
+  out.center_rect_mm = {p.center[0], p.center[1], p.center[2]};
+  out.normal_rect = cv::normalize(cv::Vec3d(p.tilt[0], p.tilt[1], 1));
+  out.radius_mm = p.radius;
+  if (!std::isfinite(out.rms_px) || !(p.center[2] > 0) || !(p.radius > 0)) {
+    out.message = "3D circle fit gave no finite circle in front of the cameras";
+    return out;
+  }
+  if (!SetCovariance(fit.sum_squares / std::max(1, fit.num_points - 6), p, out)) {
+    out.message = "3D circle fit has no covariance";
+    return out;
+  }
+  out.success = true;
+  out.message = "ok";
+  return out;
+}
+
+std::vector<cv::Vec3d> CirclePoints(const CircleFit3d& circle, int count) {
+  const cv::Vec3d n = circle.normal_rect;
+  const cv::Vec3d e1 =
+      cv::normalize(n.cross(std::abs(n[0]) < 0.9 ? cv::Vec3d(1, 0, 0) : cv::Vec3d(0, 1, 0)));
+  const cv::Vec3d e2 = n.cross(e1);
+  std::vector<cv::Vec3d> points;
+  for (int i = 0; i < count; ++i) {
+    const double a = 2 * CV_PI * i / count;
+    points.push_back(circle.center_rect_mm +
+                     circle.radius_mm * (std::cos(a) * e1 + std::sin(a) * e2));
+  }
+  return points;
+}
+
+cv::Point2d ProjectRectified(const Rectification& rect, const cv::Vec3d& origin_rect_mm,
+                             const cv::Vec3d& point_rect_mm) {
+  const cv::Vec3d p = point_rect_mm - origin_rect_mm;
+  return {rect.focal_px * p[0] / p[2] + rect.cx_px, rect.focal_px * p[1] / p[2] + rect.cy_px};
+}
+
+}  // namespace drogue

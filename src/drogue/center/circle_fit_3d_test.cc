@@ -1,0 +1,122 @@
+#include "drogue/center/circle_fit_3d.h"
+
+#include <cmath>
+#include <random>
+
+#include <gtest/gtest.h>
+
+namespace drogue {
+namespace {
+
+// Exact edge points: with Ceres run to convergence (parameter steps down to 1e-15 of their
+// norm) the fit is the circle to rounding.
+constexpr double kExactTolerance = 1e-9;
+// Monte Carlo: kTrials fits give each sample sigma to 1/sqrt(2 kTrials) = 3.5% (1 sigma), so a
+// correct covariance lies within kSigmaTolerance of the sample's with > 5 sigma to spare, and a
+// covariance off by more than ~30% fails.
+constexpr int kTrials = 400;
+constexpr double kSigmaTolerance = 0.2;
+
+// A rectified pair like PaperRig's at its own size.
+Rectification TestRectification() {
+  Rectification rect;
+  rect.focal_px = 2800;
+  rect.cx_px = 967.5;
+  rect.cy_px = 727.5;
+  rect.baseline_mm = 234;
+  return rect;
+}
+
+CircleFit3d TiltedCircle(double radius_mm) {
+  CircleFit3d circle;
+  circle.center_rect_mm = {60, -40, 2100};
+  circle.normal_rect = cv::normalize(cv::Vec3d(0.15, -0.1, 1));
+  circle.radius_mm = radius_mm;
+  return circle;
+}
+
+// Edge points of `circle` in both rectified images, count per image, with Gaussian noise of
+// `sigma_px` on each coordinate (none for 0).
+struct EdgePoints {
+  std::vector<cv::Point2d> left_px, right_px;
+};
+
+EdgePoints Project(const Rectification& rect, const CircleFit3d& circle, int count,
+                   double sigma_px, std::mt19937& rng) {
+  std::normal_distribution<double> noise(0, 1);
+  EdgePoints points;
+  for (const cv::Vec3d& p : CirclePoints(circle, count)) {
+    for (auto& [image, origin] : {std::pair(&points.left_px, cv::Vec3d(0, 0, 0)),
+                                  std::pair(&points.right_px, cv::Vec3d(rect.baseline_mm, 0, 0))}) {
+      const cv::Point2d q = ProjectRectified(rect, origin, p);
+      image->push_back(sigma_px > 0 ? q + sigma_px * cv::Point2d(noise(rng), noise(rng)) : q);
+    }
+  }
+  return points;
+}
+
+TEST(CircleFit3d, RecoversAKnownTiltedCircleFromExactEdgePoints) {
+  const Rectification rect = TestRectification();
+  const CircleFit3d truth = TiltedCircle(30);
+  std::mt19937 rng(1);
+  const EdgePoints points = Project(rect, truth, 90, 0, rng);
+  // Started as the stereo model starts it: a few mm off, facing the cameras.
+  CircleFit3dOptions options;
+  options.parameter_tolerance = 1e-15;
+  const CircleFit3d fit = FitCircle3d(options, rect, points.left_px, points.right_px,
+                                      truth.center_rect_mm + cv::Vec3d(3, -2, 40), 26);
+  ASSERT_TRUE(fit.success) << fit.message;
+  EXPECT_LT(cv::norm(fit.center_rect_mm - truth.center_rect_mm), kExactTolerance);
+  EXPECT_LT(cv::norm(fit.normal_rect - truth.normal_rect), kExactTolerance);
+  EXPECT_NEAR(fit.radius_mm, truth.radius_mm, kExactTolerance);
+  EXPECT_EQ(fit.num_inliers, 180);
+  EXPECT_LT(fit.rms_px, kExactTolerance);
+}
+
+TEST(CircleFit3d, PredictsTheSpreadOfItsCenterAndNormalUnderNoise) {
+  const Rectification rect = TestRectification();
+  const CircleFit3d truth = TiltedCircle(100);
+  constexpr double kNoisePx = 0.2;
+  std::mt19937 rng(42);
+  cv::Vec3d sum_squares_mm2(0, 0, 0), predicted_mm2(0, 0, 0);
+  cv::Matx33d normal_scatter = cv::Matx33d::zeros();
+  double predicted_normal_deg2 = 0;
+  for (int trial = 0; trial < kTrials; ++trial) {
+    const EdgePoints points = Project(rect, truth, 90, kNoisePx, rng);
+    const CircleFit3d fit = FitCircle3d(CircleFit3dOptions{}, rect, points.left_px,
+                                        points.right_px,
+                                        truth.center_rect_mm + cv::Vec3d(3, -2, 40), 90);
+    ASSERT_TRUE(fit.success) << fit.message;
+    const cv::Vec3d error = fit.center_rect_mm - truth.center_rect_mm;
+    const cv::Vec3d normal_error = fit.normal_rect - truth.normal_rect;
+    normal_scatter += normal_error * normal_error.t();
+    predicted_normal_deg2 += fit.normal_sigma_deg * fit.normal_sigma_deg;
+    for (int i = 0; i < 3; ++i) {
+      sum_squares_mm2[i] += error[i] * error[i];
+      predicted_mm2[i] += fit.center_covariance_mm2(i, i);
+    }
+  }
+  for (int i = 0; i < 3; ++i) {
+    const double sample = std::sqrt(sum_squares_mm2[i] / kTrials);
+    const double predicted = std::sqrt(predicted_mm2[i] / kTrials);
+    EXPECT_NEAR(predicted / sample, 1.0, kSigmaTolerance) << "axis " << i;
+  }
+  cv::Vec3d eigenvalues;
+  cv::eigen(normal_scatter * (1.0 / kTrials), eigenvalues);
+  const double sample_normal_deg = std::sqrt(eigenvalues[0]) * 180 / CV_PI;
+  EXPECT_NEAR(std::sqrt(predicted_normal_deg2 / kTrials) / sample_normal_deg, 1.0,
+              kSigmaTolerance);
+}
+
+TEST(CircleFit3d, FailsWithTooFewEdgePoints) {
+  const Rectification rect = TestRectification();
+  std::mt19937 rng(1);
+  const EdgePoints points = Project(rect, TiltedCircle(30), 5, 0, rng);
+  const CircleFit3d fit = FitCircle3d(CircleFit3dOptions{}, rect, points.left_px,
+                                      points.right_px, {60, -40, 2000}, 30);
+  EXPECT_FALSE(fit.success);
+  EXPECT_FALSE(fit.message.empty());
+}
+
+}  // namespace
+}  // namespace drogue

@@ -1,0 +1,239 @@
+#include "drogue/center/hole_finding.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <opencv2/imgproc.hpp>
+
+#include "drogue/util/error.h"
+#include "drogue/util/image.h"
+
+namespace drogue {
+namespace {
+
+// The points the ellipse fit kept: those within its final outlier threshold.
+std::vector<cv::Point2d> EllipseInliers(const EllipseFitOptions& options, const EllipseFitResult& e,
+                                        const std::vector<cv::Point2d>& points) {
+  std::vector<double> distances;
+  for (const cv::Point2d& p : points) distances.push_back(SampsonDistance(e, p));
+  std::vector<double> sorted = distances;
+  std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+  const double max_distance = std::max(options.outlier_min_distance_px,
+                                       options.outlier_median_factor * sorted[sorted.size() / 2]);
+  std::vector<cv::Point2d> inliers;
+  for (size_t i = 0; i < points.size(); ++i) {
+    if (distances[i] <= max_distance) inliers.push_back(points[i]);
+  }
+  return inliers;
+}
+
+// On each ray from `guess_px`, the first dark-to-bright edge walking outwards that is strong
+// enough (absolutely, and relative to the ray's strongest such edge).
+std::vector<cv::Point2d> FirstDarkToBrightEdges(const HoleFindingOptions& options,
+                                                const cv::Mat& image, cv::Point2d guess_px,
+                                                double max_radius_px) {
+  SubpixelEdgeOptions edge;
+  edge.min_strength = options.min_edge_strength;
+  edge.smoothing_px = options.edge_smoothing_px;
+  edge.polarity = EdgePolarity::kDarkToBright;
+  std::vector<cv::Point2d> points;
+  for (int r = 0; r < options.num_rays; ++r) {
+    const double angle = 2 * CV_PI * r / options.num_rays;
+    const cv::Point2d direction(std::cos(angle), std::sin(angle));
+    const std::vector<SubpixelEdge> edges =
+        FindSubpixelEdges(edge, SampleLine(image, guess_px + options.hole_min_radius_px * direction,
+                                           guess_px + max_radius_px * direction, 1.0));
+    double strongest = 0;
+    for (const SubpixelEdge& e : edges) strongest = std::max(strongest, e.strength);
+    for (const SubpixelEdge& e : edges) {
+      if (e.strength >= options.min_relative_strength * strongest) {
+        points.push_back(e.point_px);
+        break;
+      }
+    }
+  }
+  return points;
+}
+
+// Distance from an ellipse's center to the ellipse along `direction` (unit), px.
+double EllipseRadiusPx(const EllipseFitResult& e, cv::Point2d direction) {
+  const double angle = e.angle_deg * CV_PI / 180;
+  const double x = std::cos(angle) * direction.x + std::sin(angle) * direction.y;
+  const double y = -std::sin(angle) * direction.x + std::cos(angle) * direction.y;
+  return 1 / std::hypot(x / e.semi_axis1_px, y / e.semi_axis2_px);
+}
+
+// On each ray from `expected`'s center (between min_radius_px and max_radius_px, ending
+// kBorderPx inside the image), the edge nearest to `expected`.
+std::vector<cv::Point2d> EdgesNearestToEllipse(const HoleFindingOptions& options,
+                                               const cv::Mat& image,
+                                               const EllipseFitResult& expected,
+                                               double min_radius_px, double max_radius_px) {
+  constexpr double kBorderPx = 3;
+  SubpixelEdgeOptions edge;
+  edge.min_strength = options.min_edge_strength;
+  edge.smoothing_px = options.edge_smoothing_px;
+  const cv::Point2d origin = expected.center_px;
+  std::vector<cv::Point2d> points;
+  for (int r = 0; r < options.num_rays; ++r) {
+    const double angle = 2 * CV_PI * r / options.num_rays;
+    const cv::Point2d direction(std::cos(angle), std::sin(angle));
+    double end_px = max_radius_px;
+    if (direction.x > 1e-9)
+      end_px = std::min(end_px, (image.cols - 1 - kBorderPx - origin.x) / direction.x);
+    if (direction.x < -1e-9) end_px = std::min(end_px, (kBorderPx - origin.x) / direction.x);
+    if (direction.y > 1e-9)
+      end_px = std::min(end_px, (image.rows - 1 - kBorderPx - origin.y) / direction.y);
+    if (direction.y < -1e-9) end_px = std::min(end_px, (kBorderPx - origin.y) / direction.y);
+    if (end_px < min_radius_px + 5) continue;
+    const std::vector<SubpixelEdge> edges = FindSubpixelEdges(
+        edge, SampleLine(image, origin + min_radius_px * direction, origin + end_px * direction, 1.0));
+    const double expected_px = EllipseRadiusPx(expected, direction) - min_radius_px;
+    const auto nearest = std::min_element(
+        edges.begin(), edges.end(), [&](const SubpixelEdge& a, const SubpixelEdge& b) {
+          return std::abs(a.position_px - expected_px) < std::abs(b.position_px - expected_px);
+        });
+    if (nearest != edges.end()) points.push_back(nearest->point_px);
+  }
+  return points;
+}
+
+}  // namespace
+
+void HoleFindingOptions::Check() const {
+  auto fraction = [](double v) { return std::isfinite(v) && v > 0 && v <= 1; };
+  CheckInput(std::isfinite(min_blob_contrast) && min_blob_contrast > 0,
+             "stereo-model: hole.min_blob_contrast must be positive");
+  CheckInput(max_blob_candidates >= 1,
+             "stereo-model: hole.max_blob_candidates must be at least 1");
+  CheckInput(fraction(blob_blur_fraction),
+             "stereo-model: hole.blob_blur_fraction must be in (0, 1]");
+  CheckInput(fraction(blob_search_fraction),
+             "stereo-model: hole.blob_search_fraction must be in (0, 1]");
+  CheckInput(num_rays >= 8, "stereo-model: hole.num_rays must be at least 8");
+  CheckInput(std::isfinite(hole_min_radius_px) && hole_min_radius_px >= 0,
+             "stereo-model: hole.hole_min_radius_px must be >= 0");
+  CheckInput(fraction(hole_max_radius_fraction),
+             "stereo-model: hole.hole_max_radius_fraction must be in (0, 1]");
+  CheckInput(hole_iterations >= 1, "stereo-model: hole.hole_iterations must be at least 1");
+  CheckInput(std::isfinite(min_edge_strength) && min_edge_strength > 0,
+             "stereo-model: hole.min_edge_strength must be positive");
+  CheckInput(std::isfinite(min_relative_strength) && min_relative_strength >= 0 &&
+                 min_relative_strength <= 1,
+             "stereo-model: hole.min_relative_strength must be in [0, 1]");
+  CheckInput(std::isfinite(edge_smoothing_px) && edge_smoothing_px >= 0,
+             "stereo-model: hole.edge_smoothing_px must be >= 0");
+  ellipse.Check();
+  CheckInput(fraction(min_inlier_fraction),
+             "stereo-model: hole.min_inlier_fraction must be in (0, 1]");
+  CheckInput(std::isfinite(outline_box_fraction) && outline_box_fraction > 0,
+             "stereo-model: hole.outline_box_fraction must be positive");
+  CheckInput(
+      outline_min_radius_fraction > 0 && outline_max_radius_fraction > outline_min_radius_fraction,
+      "stereo-model: need 0 < hole.outline_min_radius_fraction < hole.outline_max_radius_fraction");
+}
+
+std::vector<DarkBlob> FindDarkBlobs(const HoleFindingOptions& options, const cv::Mat& roi) {
+  const double sigma_px = options.blob_blur_fraction * std::min(roi.cols, roi.rows);
+  const int reduction = std::max(1, static_cast<int>(sigma_px / 2));
+  cv::Mat reduced, center, surround;
+  ReduceImage(roi, reduction).convertTo(reduced, CV_32F);
+  const double sigma = std::max(0.5, sigma_px / reduction);
+  cv::GaussianBlur(reduced, center, cv::Size(), sigma);
+  cv::GaussianBlur(reduced, surround, cv::Size(), 3 * sigma);
+  const cv::Mat contrast = surround - center;
+  cv::Mat dilated;
+  const int window = 2 * static_cast<int>(std::ceil(sigma)) + 1;
+  cv::dilate(contrast, dilated,
+             cv::getStructuringElement(cv::MORPH_RECT, cv::Size(window, window)));
+  const double margin = (1 - options.blob_search_fraction) / 2;
+  std::vector<DarkBlob> blobs;
+  for (int y = static_cast<int>(margin * contrast.rows); y < (1 - margin) * contrast.rows; ++y) {
+    for (int x = static_cast<int>(margin * contrast.cols); x < (1 - margin) * contrast.cols; ++x) {
+      const float value = contrast.at<float>(y, x);
+      if (value < dilated.at<float>(y, x) || value < options.min_blob_contrast) continue;
+      // Reduced pixel i covers full pixels [i r, (i + 1) r): its center is at (i + 0.5) r - 0.5.
+      blobs.push_back({{(x + 0.5) * reduction - 0.5, (y + 0.5) * reduction - 0.5}, value});
+    }
+  }
+  std::sort(blobs.begin(), blobs.end(),
+            [](const DarkBlob& a, const DarkBlob& b) { return a.contrast > b.contrast; });
+  if (static_cast<int>(blobs.size()) > options.max_blob_candidates)
+    blobs.resize(options.max_blob_candidates);
+  return blobs;
+}
+
+double HoleMaxRadiusPx(const HoleFindingOptions& options, cv::Size roi_size) {
+  return options.hole_max_radius_fraction * std::min(roi_size.width, roi_size.height) / 2;
+}
+
+bool HasEnoughInliers(const HoleFindingOptions& options, const ImageEllipse& e) {
+  return static_cast<int>(e.inliers_px.size()) >= options.min_inlier_fraction * options.num_rays;
+}
+
+ImageEllipse FitHoleEllipse(const HoleFindingOptions& options, const cv::Mat& image,
+                            cv::Point2d guess_px, double max_radius_px) {
+  ImageEllipse out;
+  for (int i = 0; i < options.hole_iterations; ++i) {
+    const std::vector<cv::Point2d> points =
+        FirstDarkToBrightEdges(options, image, guess_px, max_radius_px);
+    out.ellipse = FitEllipseToPoints(options.ellipse, points);
+    if (!out.ellipse.success) {
+      out.message = "hole ellipse: " + out.ellipse.message;
+      return out;
+    }
+    guess_px = out.ellipse.center_px;
+    if (i + 1 == options.hole_iterations) {
+      out.inliers_px = EllipseInliers(options.ellipse, out.ellipse, points);
+    }
+  }
+  out.success = true;
+  return out;
+}
+
+ImageEllipse FitHoleEllipseAtBestBlob(const HoleFindingOptions& options, const cv::Mat& image,
+                                      const std::vector<DarkBlob>& blobs, double max_radius_px) {
+  HoleFindingOptions one_round = options;
+  one_round.hole_iterations = 1;
+  ImageEllipse best;
+  for (const DarkBlob& blob : blobs) {
+    ImageEllipse candidate = FitHoleEllipse(one_round, image, blob.center_px, max_radius_px);
+    if (candidate.success && candidate.inliers_px.size() > best.inliers_px.size())
+      best = std::move(candidate);
+    if (best.inliers_px.size() >= 0.9 * options.num_rays) break;
+  }
+  if (!best.success || options.hole_iterations == 1) return best;
+  HoleFindingOptions remaining = options;
+  remaining.hole_iterations = options.hole_iterations - 1;
+  return FitHoleEllipse(remaining, image, best.ellipse.center_px, max_radius_px);
+}
+
+ImageEllipse FitOutlineEllipse(const HoleFindingOptions& options, const cv::Mat& image,
+                               cv::Point2d origin_px, cv::Size roi_size) {
+  ImageEllipse out;
+  const double min_radius_px =
+      options.outline_min_radius_fraction * std::min(roi_size.width, roi_size.height) / 2;
+  const double max_radius_px =
+      options.outline_max_radius_fraction * std::max(roi_size.width, roi_size.height) / 2;
+  constexpr int kRounds = 3;
+  EllipseFitResult expected;
+  expected.center_px = origin_px;
+  expected.semi_axis1_px = options.outline_box_fraction * roi_size.width / 2;
+  expected.semi_axis2_px = options.outline_box_fraction * roi_size.height / 2;
+  for (int round = 0; round < kRounds; ++round) {
+    const std::vector<cv::Point2d> points =
+        EdgesNearestToEllipse(options, image, expected, min_radius_px, max_radius_px);
+    out.ellipse = FitEllipseToPoints(options.ellipse, points);
+    if (!out.ellipse.success) {
+      out.message = "outline ellipse: " + out.ellipse.message;
+      return out;
+    }
+    out.inliers_px = EllipseInliers(options.ellipse, out.ellipse, points);
+    expected = out.ellipse;
+  }
+  out.success = HasEnoughInliers(options, out);
+  if (!out.success) out.message = "outline: too few inlier edge points";
+  return out;
+}
+
+}  // namespace drogue

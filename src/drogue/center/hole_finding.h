@@ -1,0 +1,104 @@
+// The stereo-model's image measurements (its steps 1 and 2, stereo_model.h): the coupling's
+// dark hole and the drogue's outline in one rectified ROI, each as an ellipse fitted to
+// sub-pixel edge points found on rays, with the points it kept.
+//
+// - Dark blobs: local maxima of the center-surround contrast G(3 sigma) * roi - G(sigma) * roi
+//   in the ROI's central part (a dark disc on a brighter surround scores higher than a dark
+//   band, which is dark around it too), sigma a fraction of the ROI's smaller side.
+// - The hole from a guess: on each ray from the guess the first dark-to-bright edge walking
+//   outwards that is strong enough (absolutely, and relative to the ray's strongest such
+//   edge); an ellipse with outlier rejection (ellipse.h); its center the next guess.
+// - The outline: on rays from the ROI center, the strong edge nearest to an expected ellipse,
+//   first the one inscribed in the box around the drogue (background edges lie beyond the
+//   outline, the rim's band edges inside it), then the last fit's, from its center.
+// Pixels are those of the ROI image given.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "drogue/center/ellipse.h"
+
+namespace drogue {
+
+struct HoleFindingOptions {
+  // A dark blob must be this much darker than its surround (center-surround contrast), gray
+  // levels.
+  double min_blob_contrast = 15;
+  // The strongest this many blobs are tried; the one an ellipse fits best is the hole, count.
+  int max_blob_candidates = 8;
+  // Sigma of the Gaussian blur that finds the dark blob, fraction of the ROI's smaller side.
+  double blob_blur_fraction = 1.0 / 40;
+  // The blob is searched in this central part of the ROI, fraction of each side.
+  double blob_search_fraction = 0.6;
+  // Rays of the hole's and the outline's edge search, count, evenly spaced in angle.
+  int num_rays = 90;
+  // Rays of the hole's edge search start at this distance from the guess, px ...
+  double hole_min_radius_px = 2;
+  // ... and end at this fraction of the ROI's smaller half-side.
+  double hole_max_radius_fraction = 0.3;
+  // Guess -> rays -> ellipse -> guess rounds per image, count.
+  int hole_iterations = 3;
+  // An edge must be at least this strong, gray levels per pixel ...
+  double min_edge_strength = 5;
+  // ... and (the hole's) at least this fraction of the ray's strongest edge of the same
+  // polarity, ratio.
+  double min_relative_strength = 0.3;
+  // Gaussian smoothing of the ray profiles before differentiating, px.
+  double edge_smoothing_px = 1.0;
+  // Ellipse fits (hole and outline) and their outlier rejection.
+  EllipseFitOptions ellipse;
+  // An ellipse with fewer inliers than this share of the rays is not found, ratio.
+  double min_inlier_fraction = 0.5;
+  // The outline is searched near the ellipse inscribed in the ROI scaled by this (the box
+  // around the drogue plus the pipeline's compensation margin), ratio ...
+  double outline_box_fraction = 0.92;
+  // ... on rays from the ROI center, between these fractions of the ROI's smaller / larger
+  // half-side.
+  double outline_min_radius_fraction = 0.6;
+  double outline_max_radius_fraction = 1.15;
+
+  void Check() const;
+};
+
+struct DarkBlob {
+  cv::Point2d center_px;
+  double contrast = 0;  // center-surround, gray levels
+};
+
+// The dark blobs of `roi`, the strongest first, at most max_blob_candidates. Computed on an
+// area-reduced copy (util/image.h), as good at this blur and much faster.
+std::vector<DarkBlob> FindDarkBlobs(const HoleFindingOptions& options, const cv::Mat& roi);
+
+// An ellipse and the edge points it kept (within its final outlier threshold).
+struct ImageEllipse {
+  bool success = false;
+  std::string message;
+  EllipseFitResult ellipse;
+  std::vector<cv::Point2d> inliers_px;
+};
+
+// How far the hole's rays reach from a guess in an ROI of `roi_size`, px.
+double HoleMaxRadiusPx(const HoleFindingOptions& options, cv::Size roi_size);
+
+// Whether `e` kept at least min_inlier_fraction of the rays.
+bool HasEnoughInliers(const HoleFindingOptions& options, const ImageEllipse& e);
+
+// The hole from `guess_px`: hole_iterations rounds of rays and ellipse.
+ImageEllipse FitHoleEllipse(const HoleFindingOptions& options, const cv::Mat& image,
+                            cv::Point2d guess_px, double max_radius_px);
+
+// The hole among `blobs`: the blob whose edges an ellipse explains best after one round (in
+// contrast order, stopping at one that explains 90% of the rays), then its remaining rounds.
+ImageEllipse FitHoleEllipseAtBestBlob(const HoleFindingOptions& options, const cv::Mat& image,
+                                      const std::vector<DarkBlob>& blobs, double max_radius_px);
+
+// The outline from `origin_px`, expected inside the box of `roi_size` (scaled by
+// outline_box_fraction) around it; three rounds. Rays end 3 px inside the image, where the
+// replicated border would make an edge of its own. Fails with too few inliers.
+ImageEllipse FitOutlineEllipse(const HoleFindingOptions& options, const cv::Mat& image,
+                               cv::Point2d origin_px, cv::Size roi_size);
+
+}  // namespace drogue
