@@ -214,7 +214,8 @@ BENCHMARK(BM_DepthMap)->Unit(benchmark::kMillisecond);
 
 void BM_FitDoubleGaussian(benchmark::State& state) {
   const Fixture& f = Get();
-  const std::vector<cv::Point2d>& profile = f.located.center.horizontal.profile_cells;
+  const std::vector<cv::Point2d>& profile =
+      std::get<PaperDiagnostics>(f.located.center.diagnostics).horizontal.profile_cells;
   for (auto _ : state) {
     benchmark::DoNotOptimize(FitDoubleGaussian(DoubleGaussianFitOptions(), profile));
   }
@@ -224,7 +225,7 @@ BENCHMARK(BM_FitDoubleGaussian)->Unit(benchmark::kMicrosecond);
 
 void BM_PaperEq2(benchmark::State& state) {
   const Fixture& f = Get();
-  const MidlineFit& midline = f.located.center.horizontal;
+  const MidlineFit& midline = std::get<PaperDiagnostics>(f.located.center.diagnostics).horizontal;
   for (auto _ : state) {
     benchmark::DoNotOptimize(
         PaperEq2(midline.edges_cells, f.located.roi_box_raw_px.x, midline.grid_factor));

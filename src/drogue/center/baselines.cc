@@ -51,7 +51,7 @@ CenterResult EllipseCenterEstimator::Estimate(const CenterInput& input) const {
     return result;
   }
   result.center_px = fit.center_px;
-  result.edge_points_px = points.points_px;
+  result.diagnostics = EdgeFitDiagnostics{points.points_px};
   // Confidence: the share of rays that gave an inlier edge point.
   result.confidence = std::clamp(static_cast<double>(fit.num_inliers) / options_.num_rays, 0.0, 1.0);
   result.success = true;

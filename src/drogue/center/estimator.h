@@ -18,6 +18,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -53,6 +54,18 @@ struct MidlineFit {
   double grid_factor = 1;                  // px per cell
 };
 
+// What a method measured on the way to its center, for tests and the --debug pictures.
+// The paper methods: the left image's two midlines (also when a later stage fails).
+struct PaperDiagnostics {
+  MidlineFit horizontal, vertical;
+};
+// The ellipse and stereo-model methods: the edge points of the ellipse or circle they fitted
+// (stereo-model: the hole's left points), raw left pixels.
+struct EdgeFitDiagnostics {
+  std::vector<cv::Point2d> edge_points_px;
+};
+using CenterDiagnostics = std::variant<std::monostate, PaperDiagnostics, EdgeFitDiagnostics>;
+
 struct CenterResult {
   bool success = false;
   std::string message;
@@ -61,12 +74,11 @@ struct CenterResult {
   std::optional<cv::Vec3d> axis_in_left;
   double confidence = 0;                         // [0, 1]
   std::optional<double> sigma_px;                // predicted 1-sigma error per axis, px
-  MidlineFit horizontal, vertical;               // paper methods only
-  std::vector<cv::Point2d> edge_points_px;       // ellipse method: the fitted points
   // The box of the drogue's outline as measured by the method (raw left pixels), where the
   // method measures the outline independently of the box's extent (stereo-model: a 3D
   // circle consistent in both images): stage 1 corrects the tracker's box with it.
   std::optional<cv::Rect2d> outline_box_px;
+  CenterDiagnostics diagnostics;                 // the method's own, if it has any
 };
 
 class CenterEstimator {

@@ -193,8 +193,9 @@ CenterResult PaperCenterEstimator::Estimate(const CenterInput& input) const {
   const cv::Size window = input.roi.left.size();
   const View left{depth.depth_mm,      depth.origin_px, std::move(left_points),
                   input.roi.left,      depth.origin_px, window};
+  PaperDiagnostics& midlines = result.diagnostics.emplace<PaperDiagnostics>();
   const std::optional<cv::Point2d> left_center = CenterOfView(
-      options_, left, depth.grid_factor, result.horizontal, result.vertical, result.message);
+      options_, left, depth.grid_factor, midlines.horizontal, midlines.vertical, result.message);
   if (!left_center) {
     result.message = "paper: " + result.message;
     return result;
@@ -222,7 +223,7 @@ CenterResult PaperCenterEstimator::Estimate(const CenterInput& input) const {
   }
   // Confidence: how well the stage-2 double Gaussians explain their profiles.
   double confidence = 1;
-  for (const MidlineFit* line : {&result.horizontal, &result.vertical}) {
+  for (const MidlineFit* line : {&midlines.horizontal, &midlines.vertical}) {
     const double peak = std::max(line->fit.model.amplitude1, line->fit.model.amplitude2);
     confidence = std::min(confidence, std::clamp(1 - line->fit.rms_residual / peak, 0.0, 1.0));
   }

@@ -325,8 +325,9 @@ CenterResult StereoModelCenterEstimator::Estimate(const CenterInput& input) cons
     result.axis_in_left = input.rect.R1.t() * *axis_rect;
   }
 
-  result.edge_points_px = RectifiedToRaw(input.rig, input.rect, Camera::kLeft,
-                                         Shifted(holes->left.inliers_px, roi.left_roi_rect_px.tl()));
+  result.diagnostics = EdgeFitDiagnostics{RectifiedToRaw(
+      input.rig, input.rect, Camera::kLeft,
+      Shifted(holes->left.inliers_px, roi.left_roi_rect_px.tl()))};
   const double inlier_share =
       static_cast<double>(std::min(holes->left.inliers_px.size(), holes->right.inliers_px.size())) /
       options_.hole.num_rays;

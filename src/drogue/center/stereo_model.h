@@ -72,8 +72,8 @@ struct StereoModelOptions {
 // (ProjectToLeft); center_in_left_mm that center; axis_in_left from the outline's center to
 // the hole's, or the hole's normal, or none (the rule in the header's comment), away from
 // the camera; sigma_px from the covariance of the center propagated through the
-// projection; confidence from the inlier share and the residual RMS; edge_points_px the
-// hole's left edge points, raw left pixels; outline_box_px the box of the outline circle's
+// projection; confidence from the inlier share and the residual RMS; diagnostics the
+// hole's left edge points (EdgeFitDiagnostics); outline_box_px the box of the outline circle's
 // image in the raw left image (the extremes of its projected points, as the simulator's
 // ProjectDrogueBoxes) when its RMS residual is at most max_outline_rms_px.
 class StereoModelCenterEstimator : public CenterEstimator {

@@ -97,12 +97,13 @@ std::vector<std::string> WriteFigures(const ExperimentOptions& options, const Da
                     "midline_*.png not drawn (apt-get install gnuplot-nox)");
   } else {
     if (PlotDepthMap(out, located.depth)) plots.push_back(out + "/depth_map.png");
-    if (PlotMidlineFit(out, "midline_horizontal", frame_name + ": horizontal midline",
-                       located.center.horizontal)) {
+    const auto* midlines = std::get_if<PaperDiagnostics>(&located.center.diagnostics);
+    if (midlines && PlotMidlineFit(out, "midline_horizontal", frame_name + ": horizontal midline",
+                                   midlines->horizontal)) {
       plots.push_back(out + "/midline_horizontal.png");
     }
-    if (PlotMidlineFit(out, "midline_vertical", frame_name + ": vertical midline",
-                       located.center.vertical)) {
+    if (midlines && PlotMidlineFit(out, "midline_vertical", frame_name + ": vertical midline",
+                                   midlines->vertical)) {
       plots.push_back(out + "/midline_vertical.png");
     }
   }

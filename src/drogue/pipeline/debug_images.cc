@@ -105,8 +105,10 @@ void WriteDebugImages(const std::string& dir, const LocateResult& located) {
   Write(dir, "mask.png", located.segmentation.mask);
   if (!located.roi.left.empty()) Write(dir, "matches.png", MatchesPicture(located));
   Write(dir, "depth.png", DepthPicture(located.depth));
-  Write(dir, "profile_horizontal.png", ProfilePicture(located.center.horizontal));
-  Write(dir, "profile_vertical.png", ProfilePicture(located.center.vertical));
+  if (const auto* midlines = std::get_if<PaperDiagnostics>(&located.center.diagnostics)) {
+    Write(dir, "profile_horizontal.png", ProfilePicture(midlines->horizontal));
+    Write(dir, "profile_vertical.png", ProfilePicture(midlines->vertical));
+  }
 }
 
 }  // namespace drogue
