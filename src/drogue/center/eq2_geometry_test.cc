@@ -1,59 +1,85 @@
-// The geometry behind the paper's eq. 2 (issue: "investigate eq. 2 against the ground
-// truth"). A funnel-shaped drogue facing the rig, displaced laterally: along the image row
-// through the coupling center, the ring between the rim circle (X1, X4) and the throat
-// circle (X2, X3) is crossed twice. Edges are computed exactly from the projected circles
-// (no matching noise), so the test isolates what each weighting of eq. 2 does.
+// The geometry behind the paper's eq. 2. A funnel-shaped drogue facing the rectified left
+// camera (the image eq. 2 works in), displaced laterally: along the image row through the
+// coupling center's image, the ring between the rim circle (X1, X4) and the throat circle
+// (X2, X3) is crossed twice. The edges are where the images of the two 3D circles cross that
+// row, found numerically (each circle's projection sampled densely, each crossing refined by
+// bisection on the circle's angle): no matching noise and no assumption about where the
+// edges lie, so the test isolates what each weighting of eq. 2 does.
 //
-// Finding (printed by this test, and stated in README.md): the coupling face lies in the
-// plane of the throat circle, so the coupling's image is exactly the midpoint of the inner
-// edges (a fronto-parallel circle images to a circle around the image of its center); the
-// printed eq. 2 moves the center toward the thicker side by gap * (wR - wL) / (2 (wL + wR)),
-// an error that grows linearly with the lateral offset (about 6 px at 200 mm and 12 px at
-// 400 mm at 2 m), and the mirrored form errs by as much the other way.
+// What it checks (the table it prints is README.md's "Eq. 2 against the geometry"): the
+// coupling face lies in the plane of the throat circle, so the coupling's image is the
+// midpoint of the inner edges (a fronto-parallel circle images to a circle around the image
+// of its center); the printed eq. 2 moves the center toward the thicker side by
+// gap * (wR - wL) / (2 (wL + wR)), an error that grows linearly with the lateral offset, and
+// the mirrored form errs by as much the other way.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <vector>
 
 #include <gtest/gtest.h>
 
-#include "drogue/camera/stereo_rig.h"
+#include "drogue/camera/rectification.h"
+#include "drogue/center/circle_fit_3d.h"
 #include "drogue/center/paper_eq2.h"
 
 namespace drogue {
 namespace {
 
 constexpr double kRimRadiusMm = 100, kThroatRadiusMm = 30, kDepthMm = 120, kDistanceMm = 2000;
+// Bisection on the angle to double precision leaves the crossings exact to ~1e-12 px.
+constexpr double kCrossingTolerancePx = 1e-9;
 
-// Where the image of the circle of `radius` at depth z (facing the camera, center on the
-// ray x = x0) crosses the image row v_row; pinhole with K = rig.K1, no distortion.
-std::pair<double, double> RowCrossings(const cv::Matx33d& K, double x0_mm, double z_mm,
-                                       double radius_mm, double v_row) {
-  // A facing circle images to a circle: center (fx x0 / z + cx, cy), radius fx r / z
-  // (y0 = 0, fx = fy here to 1e-4 relative, so use the exact ellipse with both).
-  const double u0 = K(0, 0) * x0_mm / z_mm + K(0, 2), v0 = K(1, 2);
-  const double a = K(0, 0) * radius_mm / z_mm, b = K(1, 1) * radius_mm / z_mm;
-  const double dv = (v_row - v0) / b;
-  const double half = a * std::sqrt(1 - dv * dv);
-  return {u0 - half, u0 + half};
+// The rectified left image of the point at angle `angle` on the circle of `radius_mm` around
+// `center_rect_mm`, facing the camera (in the plane Z = const).
+cv::Point2d ImageOfCirclePoint(const Rectification& rect, const cv::Vec3d& center_rect_mm,
+                               double radius_mm, double angle) {
+  const cv::Vec3d point =
+      center_rect_mm + radius_mm * cv::Vec3d(std::cos(angle), std::sin(angle), 0);
+  return ProjectRectified(rect, {0, 0, 0}, point);
+}
+
+// The columns where the circle's image crosses row v_row, left to right: the projection
+// sampled at kSamples angles (none on a crossing of a circle centered on the row), each sign
+// change of v - v_row bisected on the angle.
+std::vector<double> RowCrossings(const Rectification& rect, const cv::Vec3d& center_rect_mm,
+                                 double radius_mm, double v_row) {
+  constexpr int kSamples = 3600;
+  auto dv = [&](double angle) {
+    return ImageOfCirclePoint(rect, center_rect_mm, radius_mm, angle).y - v_row;
+  };
+  std::vector<double> crossings;
+  for (int i = 0; i < kSamples; ++i) {
+    double a = 2 * CV_PI * (i + 0.5) / kSamples, b = 2 * CV_PI * (i + 1.5) / kSamples;
+    if ((dv(a) < 0) == (dv(b) < 0)) continue;
+    for (int step = 0; step < 100 && b - a > 1e-16; ++step) {
+      const double middle = 0.5 * (a + b);
+      ((dv(middle) < 0) == (dv(a) < 0) ? a : b) = middle;
+    }
+    crossings.push_back(ImageOfCirclePoint(rect, center_rect_mm, radius_mm, 0.5 * (a + b)).x);
+  }
+  std::sort(crossings.begin(), crossings.end());
+  return crossings;
 }
 
 TEST(Eq2Geometry, MidpointIsExactAndPrintedWeightingErrsInProportionToTheOffset) {
-  const cv::Matx33d K = PaperRig().K1;
+  const Rectification rect = ComputeRectification(PaperRig());
   std::printf("offset_mm  truth_u     printed_err  mirrored_err  midpoint_err  (px)\n");
   double previous_error = 0;
   for (double x0 : {0.0, 200.0, 400.0}) {
-    const double z_coupling = kDistanceMm + kDepthMm;
-    const double truth_u = K(0, 0) * x0 / z_coupling + K(0, 2);
-    const double v_row = K(1, 2);
-    const auto rim = RowCrossings(K, x0, kDistanceMm, kRimRadiusMm, v_row);
-    const auto throat = RowCrossings(K, x0, z_coupling, kThroatRadiusMm, v_row);
-    // Edges relative to a box corner at u = 0 with grid factor 1 (px); eq. 2's -1/+1/+2
-    // terms are then 1 px: subtract their effect by comparing with continuous weights too.
-    const RingEdges edges{rim.first, throat.first, throat.second, rim.second};
-    const double printed = PaperEq2(edges, 0, 1) - truth_u;
-    const double mirrored = PaperEq2Mirrored(edges, 0, 1) - truth_u;
-    const double midpoint = InnerMidpoint(edges, 0, 1) - truth_u;
-    std::printf("%9.0f  %9.3f  %11.3f  %12.3f  %12.6f\n", x0, truth_u, printed, mirrored, midpoint);
-    EXPECT_NEAR(midpoint, 0.0, 1e-9);
+    const cv::Vec3d rim_center(x0, 0, kDistanceMm), coupling(x0, 0, kDistanceMm + kDepthMm);
+    const cv::Point2d truth = ProjectRectified(rect, {0, 0, 0}, coupling);
+    const std::vector<double> rim = RowCrossings(rect, rim_center, kRimRadiusMm, truth.y);
+    const std::vector<double> throat = RowCrossings(rect, coupling, kThroatRadiusMm, truth.y);
+    ASSERT_EQ(rim.size(), 2u);
+    ASSERT_EQ(throat.size(), 2u);
+    // Edges relative to a box corner at u = 0 with grid factor 1 (px).
+    const RingEdges edges{rim[0], throat[0], throat[1], rim[1]};
+    const double printed = PaperEq2(edges, 0, 1) - truth.x;
+    const double mirrored = PaperEq2Mirrored(edges, 0, 1) - truth.x;
+    const double midpoint = InnerMidpoint(edges, 0, 1) - truth.x;
+    std::printf("%9.0f  %9.3f  %11.3f  %12.3f  %12.6f\n", x0, truth.x, printed, mirrored, midpoint);
+    EXPECT_NEAR(midpoint, 0.0, kCrossingTolerancePx);
     // The printed form's error beyond its constant offset at x0 = 0 grows with the offset.
     if (x0 == 0) {
       previous_error = printed;
