@@ -32,7 +32,7 @@ struct EllipseCenterOptions {
 // against the background), an ellipse fitted to those points with outlier rejection, and
 // its center, in the raw left image. It gives no outline_box_px: its outermost edge is
 // searched within the box it is given, so feeding it back to the tracker would grow the box
-// into the background (it did, by ~25% a frame, on the `fast` scenario).
+// into the background frame after frame.
 class EllipseCenterEstimator : public CenterEstimator {
  public:
   explicit EllipseCenterEstimator(const EllipseCenterOptions& options);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <optional>
 
 #include <ceres/ceres.h>
 
@@ -56,6 +57,94 @@ DoubleGaussianFitResult Fail(DoubleGaussianFitResult result, const std::string& 
   return result;
 }
 
+// The profile's two sides: its foreground samples (above kForegroundFraction of the maximum
+// over the baseline), sorted by x and split at the largest gap among the middle 60% of them
+// (so that a stray sample at either end is not split off) if it stands out (twice the median
+// gap), else at the median; nullopt with `why` when there are too few or one side is empty.
+struct Sides {
+  double baseline = 0;
+  std::vector<cv::Point2d> left, right;
+};
+
+std::optional<Sides> SplitIntoSides(const DoubleGaussianFitOptions& options,
+                                    const std::vector<cv::Point2d>& samples, std::string& why) {
+  Sides sides;
+  double max_value = samples[0].y;
+  if (options.fit_offset) sides.baseline = samples[0].y;
+  for (const auto& s : samples) {
+    max_value = std::max(max_value, s.y);
+    if (options.fit_offset) sides.baseline = std::min(sides.baseline, s.y);
+  }
+  const double threshold = sides.baseline + kForegroundFraction * (max_value - sides.baseline);
+  std::vector<cv::Point2d> foreground;
+  for (const auto& s : samples) {
+    if (s.y > threshold) foreground.push_back(s);
+  }
+  if (static_cast<int>(foreground.size()) < options.min_points) {
+    why = "too few foreground points";
+    return std::nullopt;
+  }
+  std::sort(foreground.begin(), foreground.end(),
+            [](const cv::Point2d& a, const cv::Point2d& b) { return a.x < b.x; });
+  std::vector<double> gaps;
+  for (size_t i = 1; i < foreground.size(); ++i) gaps.push_back(foreground[i].x - foreground[i - 1].x);
+  std::vector<double> sorted_gaps = gaps;
+  std::nth_element(sorted_gaps.begin(), sorted_gaps.begin() + sorted_gaps.size() / 2,
+                   sorted_gaps.end());
+  const double median_gap = sorted_gaps[sorted_gaps.size() / 2];
+  const size_t n = foreground.size();
+  size_t largest = n / 2 - 1;  // gap i lies between foreground[i] and foreground[i + 1]
+  for (size_t i = n / 5; i < n - 1 - n / 5; ++i) {
+    if (gaps[i] > gaps[largest]) largest = i;
+  }
+  if (!(gaps[largest] > 2 * median_gap)) largest = n / 2 - 1;
+  const double split = 0.5 * (foreground[largest].x + foreground[largest + 1].x);
+  for (const auto& s : foreground) (s.x < split ? sides.left : sides.right).push_back(s);
+  if (sides.left.empty() || sides.right.empty()) {
+    why = "all points on one side";
+    return std::nullopt;
+  }
+  return sides;
+}
+
+// result.stddev from Ceres's covariance of the solved `problem` scaled by
+// `residual_variance` (`swapped`: the solver's peaks are in the other order); an empty
+// string, or why there is none.
+std::string SetStandardDeviations(const DoubleGaussianFitOptions& options, ceres::Problem& problem,
+                                  const double* shape, const double* offset, bool swapped,
+                                  double residual_variance, DoubleGaussianFitResult& result) {
+  ceres::Covariance::Options covariance_options;
+  covariance_options.algorithm_type = ceres::DENSE_SVD;
+  ceres::Covariance covariance(covariance_options);
+  std::vector<std::pair<const double*, const double*>> blocks = {{shape, shape}};
+  if (options.fit_offset) blocks.push_back({offset, offset});
+  if (!covariance.Compute(blocks, &problem)) return "covariance rank-deficient";
+  double shape_covariance[kNumShapeParameters * kNumShapeParameters];
+  covariance.GetCovarianceBlock(shape, shape, shape_covariance);
+  auto stddev = [&](int i) {
+    return std::sqrt(std::max(0.0, shape_covariance[i * kNumShapeParameters + i] * residual_variance));
+  };
+  DoubleGaussian& sd = result.stddev;
+  // d sigma = sigma * d log(sigma), in the solver's (unswapped) order.
+  sd = {stddev(0), stddev(1), std::exp(shape[2]) * stddev(2),
+        stddev(3), stddev(4), std::exp(shape[5]) * stddev(5), 0};
+  if (swapped) {
+    std::swap(sd.amplitude1, sd.amplitude2);
+    std::swap(sd.mean1, sd.mean2);
+    std::swap(sd.sigma1, sd.sigma2);
+  }
+  if (options.fit_offset) {
+    double offset_variance = 0;
+    covariance.GetCovarianceBlock(offset, offset, &offset_variance);
+    sd.offset = std::sqrt(std::max(0.0, offset_variance * residual_variance));
+  }
+  const double deviations[] = {sd.amplitude1, sd.mean1, sd.sigma1, sd.amplitude2, sd.mean2, sd.sigma2, sd.offset};
+  for (double v : deviations) {
+    if (!std::isfinite(v)) return "non-finite covariance";
+  }
+  return "";
+}
+
 }  // namespace
 
 double DoubleGaussian::operator()(double x) const {
@@ -84,43 +173,10 @@ DoubleGaussianFitResult FitDoubleGaussian(const DoubleGaussianFitOptions& option
     if (!std::isfinite(s.x) || !std::isfinite(s.y)) return Fail(result, "non-finite sample");
   }
 
-  // Foreground: above a fraction of the maximum over the baseline.
-  double baseline = 0, max_value = samples[0].y;
-  if (options.fit_offset) baseline = samples[0].y;
-  for (const auto& s : samples) {
-    max_value = std::max(max_value, s.y);
-    if (options.fit_offset) baseline = std::min(baseline, s.y);
-  }
-  const double threshold = baseline + kForegroundFraction * (max_value - baseline);
-  std::vector<cv::Point2d> foreground;
-  for (const auto& s : samples) {
-    if (s.y > threshold) foreground.push_back(s);
-  }
-  if (static_cast<int>(foreground.size()) < options.min_points) {
-    return Fail(result, "too few foreground points");
-  }
-  std::sort(foreground.begin(), foreground.end(),
-            [](const cv::Point2d& a, const cv::Point2d& b) { return a.x < b.x; });
-
-  // Split at the largest gap among the middle 60% of the foreground (so that a stray sample
-  // at either end is not split off) if it stands out (twice the median gap), else at the
-  // median.
-  std::vector<double> gaps;
-  for (size_t i = 1; i < foreground.size(); ++i) gaps.push_back(foreground[i].x - foreground[i - 1].x);
-  std::vector<double> sorted_gaps = gaps;
-  std::nth_element(sorted_gaps.begin(), sorted_gaps.begin() + sorted_gaps.size() / 2,
-                   sorted_gaps.end());
-  const double median_gap = sorted_gaps[sorted_gaps.size() / 2];
-  const size_t n = foreground.size();
-  size_t largest = n / 2 - 1;  // gap i lies between foreground[i] and foreground[i + 1]
-  for (size_t i = n / 5; i < n - 1 - n / 5; ++i) {
-    if (gaps[i] > gaps[largest]) largest = i;
-  }
-  if (!(gaps[largest] > 2 * median_gap)) largest = n / 2 - 1;
-  const double split = 0.5 * (foreground[largest].x + foreground[largest + 1].x);
-  std::vector<cv::Point2d> left, right;
-  for (const auto& s : foreground) (s.x < split ? left : right).push_back(s);
-  if (left.empty() || right.empty()) return Fail(result, "all points on one side");
+  std::string why;
+  const std::optional<Sides> sides = SplitIntoSides(options, samples, why);
+  if (!sides) return Fail(result, why);
+  const double baseline = sides->baseline;
 
   DoubleGaussian& m = result.model;
   // Half the mean sample spacing: a narrower peak fits a single sample, not a side of the ring.
@@ -130,8 +186,8 @@ DoubleGaussianFitResult FitDoubleGaussian(const DoubleGaussianFitOptions& option
     max_x = std::max(max_x, s.x);
   }
   const double min_sigma = 0.5 * (max_x - min_x) / (samples.size() - 1);
-  InitializeSide(left, baseline, min_sigma, &m.amplitude1, &m.mean1, &m.sigma1);
-  InitializeSide(right, baseline, min_sigma, &m.amplitude2, &m.mean2, &m.sigma2);
+  InitializeSide(sides->left, baseline, min_sigma, &m.amplitude1, &m.mean1, &m.sigma1);
+  InitializeSide(sides->right, baseline, min_sigma, &m.amplitude2, &m.mean2, &m.sigma2);
   m.offset = baseline;
 
   double shape[kNumShapeParameters] = {m.amplitude1, m.mean1, std::log(m.sigma1),
@@ -180,36 +236,9 @@ DoubleGaussianFitResult FitDoubleGaussian(const DoubleGaussianFitOptions& option
     return Fail(result, "peaks not separated");
   }
 
-  ceres::Covariance::Options covariance_options;
-  covariance_options.algorithm_type = ceres::DENSE_SVD;
-  ceres::Covariance covariance(covariance_options);
-  std::vector<std::pair<const double*, const double*>> blocks = {{shape, shape}};
-  if (options.fit_offset) blocks.push_back({offset, offset});
-  if (!covariance.Compute(blocks, &problem)) return Fail(result, "covariance rank-deficient");
-  double shape_covariance[kNumShapeParameters * kNumShapeParameters];
-  covariance.GetCovarianceBlock(shape, shape, shape_covariance);
   const double residual_variance = sum_squares / (samples.size() - num_parameters);
-  auto stddev = [&](int i) {
-    return std::sqrt(std::max(0.0, shape_covariance[i * kNumShapeParameters + i] * residual_variance));
-  };
-  DoubleGaussian& sd = result.stddev;
-  // d sigma = sigma * d log(sigma), in the solver's (unswapped) order.
-  sd = {stddev(0), stddev(1), std::exp(shape[2]) * stddev(2),
-        stddev(3), stddev(4), std::exp(shape[5]) * stddev(5), 0};
-  if (swapped) {
-    std::swap(sd.amplitude1, sd.amplitude2);
-    std::swap(sd.mean1, sd.mean2);
-    std::swap(sd.sigma1, sd.sigma2);
-  }
-  if (options.fit_offset) {
-    double offset_variance = 0;
-    covariance.GetCovarianceBlock(offset, offset, &offset_variance);
-    sd.offset = std::sqrt(std::max(0.0, offset_variance * residual_variance));
-  }
-  const double deviations[] = {sd.amplitude1, sd.mean1, sd.sigma1, sd.amplitude2, sd.mean2, sd.sigma2, sd.offset};
-  for (double v : deviations) {
-    if (!std::isfinite(v)) return Fail(result, "non-finite covariance");
-  }
+  why = SetStandardDeviations(options, problem, shape, offset, swapped, residual_variance, result);
+  if (!why.empty()) return Fail(result, why);
   result.success = true;
   result.message = "ok";
   return result;

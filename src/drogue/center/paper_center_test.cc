@@ -18,12 +18,11 @@ constexpr double kInnerRadiusMm = 40, kOuterRadiusMm = 100;
 
 // Stage 3 puts each edge on the sub-pixel gradient edge of the 4x4-supersampled step,
 // ~0.1 px; the disparity of two such centers is good to ~0.2 px, which at 2000 mm
-// (Z^2 / (f B) = 6.1 mm per px) is ~1.2 mm in depth and 0.1 mm across (measured: paper
-// 0.52 mm, paper-mirrored 1.16 mm, paper-midpoint 0.30 mm).
+// (Z^2 / (f B) = 6.1 mm per px) is ~1.2 mm in depth and 0.1 mm across.
 constexpr double kStage3Tolerance3dMm = 1.5;
 // Stage 2 reads the edges off Gaussians fitted to the 2-px cells of each map; the right
 // map's points fall into cells shifted by the fractional part of the disparity, up to a
-// cell (2 px) apart from the left's: a disparity error up to ~1 px, 6 mm (measured 1.62 mm).
+// cell (2 px) apart from the left's: a disparity error up to ~1 px, 6 mm.
 constexpr double kStage2Tolerance3dMm = 8;
 // The left center alone (the 2D figure): after stage 3, the printed eq. 2's -0.5 px plus
 // the edges' error; after stage 2, edges read off Gaussians fitted to the flat-topped bands

@@ -18,13 +18,13 @@ constexpr double kNoiseFreeTolerancePx = 0.03;
 constexpr double kNoiseFreeTolerance3dMm = 0.3;
 constexpr double kAxisToleranceDeg = 1.0;
 // Far off axis, part of the outline meets a background as bright as the rim annulus: its
-// edge vanishes there and nearby background edges bend the outline fit (3.8 deg measured);
-// a known limit of the axis, not of the center.
+// edge vanishes there and nearby background edges bend the outline fit by a few degrees; a
+// known limit of the axis, not of the center.
 constexpr double kOffAxisAxisToleranceDeg = 5.0;
 // The outline circle's edge points sit on the rim annulus' boundary with the background to
 // the blur of the rectification, and its box's sides are extremes of the fitted circle's
-// image (0.12 px off at worst on these renders); a background edge next to the outline can
-// pull a side by more.
+// image (a fraction of a pixel); a background edge next to the outline can pull a side by
+// more.
 constexpr double kOutlineBoxTolerancePx = 1.0;
 // The `paper` scenario's sensor (blur 0.5 px, read noise 1.5, shot noise 0.04): ~0.05 px of
 // noise from ~150 edge points; the bound leaves 3 sigma.

@@ -43,7 +43,7 @@ struct SubpixelEdgeOptions {
   // Minimum gradient magnitude of an edge, gray levels per pixel.
   double min_strength = 4.0;
   // Gaussian smoothing of the profile before differentiating, pixels: trades resolution of
-  // close edges for noise (1 px cuts the position noise of a 1 px-blurred step by a third).
+  // close edges for noise.
   double smoothing_px = 1.0;
   // Which edges to keep.
   EdgePolarity polarity = EdgePolarity::kAny;

@@ -75,7 +75,7 @@ TEST(FindSubpixelEdges, LocatesANoisyStepInEightBitImageWithinATenthOfAPixel) {
   constexpr double kTolPx = 0.1;
   constexpr double kEdgeU = 30.37;
   cv::Mat image8;
-  // Contrast 200 (position noise about 0.03 px rms; 0.05 at contrast 120, 0.09 at 60).
+  // Contrast 200 against noise of 2 gray levels: the position noise is a fraction of kTolPx.
   RenderStep(kEdgeU, 1.0, 40, 240, 2.0, 11).convertTo(image8, CV_8U);  // rounds
   SubpixelEdgeOptions options;
   options.min_strength = 20;  // well above the noise's smoothed gradient (below 1 per px)
