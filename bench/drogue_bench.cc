@@ -19,7 +19,7 @@
 #include "drogue/detect/detector.h"
 #include "drogue/pipeline/groundtruth_box.h"
 #include "drogue/pipeline/locator.h"
-#include "drogue/sim/scenario.h"
+#include "drogue/sim/scenario_library.h"
 #include "drogue/track/resize.h"
 #include "drogue/track/tracker.h"
 #include "drogue/util/image.h"

@@ -2,7 +2,7 @@
 ---
 # A few hand-placed frames with attitude, another drogue size, stronger noise and light
 # from the right, and one frame without the drogue (a negative for detector training).
-# Format: src/drogue/sim/scenario.h.
+# Format: src/drogue/sim/scenario_file.h.
 name: poses-tilted
 seed: 2
 model: { rim_diameter_mm: 220, depth_mm: 130, num_bands: 6, num_struts: 6, texture_seed: 5 }

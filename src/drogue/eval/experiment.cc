@@ -15,7 +15,7 @@
 #include "drogue/pipeline/debug_images.h"
 #include "drogue/pipeline/groundtruth_box.h"
 #include "drogue/pipeline/sequence.h"
-#include "drogue/sim/scenario.h"
+#include "drogue/sim/scenario_library.h"
 #include "drogue/util/error.h"
 #include "drogue/util/timer.h"
 

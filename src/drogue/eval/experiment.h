@@ -37,7 +37,7 @@ inline constexpr double kPaperRmsVerticalPx = 0.47;   // the paper's Table 1, px
 inline constexpr double kPaperRmsHorizontalPx = 0.78;
 
 struct ExperimentOptions {
-  std::string suite = "paper";  // a named scenario (sim/scenario.h): paper, hard, smoke, ...
+  std::string suite = "paper";  // a named scenario (sim/scenario_library.h): paper, hard, smoke, ...
   // Center methods (center/estimator.h), every one by default; the first is the reference
   // of the improvement ratios.
   std::vector<std::string> methods = CenterMethodNames();

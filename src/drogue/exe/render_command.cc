@@ -10,7 +10,8 @@
 #include "drogue/camera/calibration_io.h"
 #include "drogue/dataset/dataset.h"
 #include "drogue/exe/commands.h"
-#include "drogue/sim/scenario.h"
+#include "drogue/sim/scenario_file.h"
+#include "drogue/sim/scenario_library.h"
 #include "drogue/util/error.h"
 #include "drogue/util/progress.h"
 #include "drogue/util/timer.h"
@@ -100,13 +101,13 @@ void AddRenderCommand(CLI::App& app) {
       "leaves and re-enters the view), fast (30-60 px/frame), scale (4 m to 1.5 m and back), "
       "attitude (yaw and pitch swings to +-15 deg), occlusion (the refueling probe closes in "
       "and covers the coupling); negatives (no drogue); smoke (2 frames). Each is described "
-      "in src/drogue/sim/scenario.h. Prints a one-line JSON summary on stdout, progress on "
+      "in src/drogue/sim/scenario_library.h. Prints a one-line JSON summary on stdout, progress on "
       "stderr.");
   std::string names;
   for (const std::string& n : NamedScenarioNames()) names += (names.empty() ? "" : ", ") + n;
   auto* scenario = cmd->add_option("--scenario", args->scenario, "Named scenario: " + names);
   auto* file = cmd->add_option("--scenario-file", args->scenario_file,
-                               "Scenario YAML file (format in src/drogue/sim/scenario.h; example "
+                               "Scenario YAML file (format in src/drogue/sim/scenario_file.h; example "
                                "files in data/scenarios/)");
   scenario->excludes(file);
   file->excludes(scenario);

@@ -14,7 +14,7 @@
 #include "drogue/detect/training.h"
 #include "drogue/exe/commands.h"
 #include "drogue/sim/renderer.h"
-#include "drogue/sim/scenario.h"
+#include "drogue/sim/scenario_library.h"
 #include "drogue/track/tracker.h"
 #include "drogue/util/error.h"
 #include "drogue/util/timer.h"

@@ -4,13 +4,13 @@
 #include <array>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 
 #include <gtest/gtest.h>
 #include <opencv2/calib3d.hpp>
 
 #include "drogue/camera/calibration_io.h"
 #include "drogue/dataset/dataset.h"
+#include "drogue/sim/scenario_library.h"
 #include "drogue/util/error.h"
 
 namespace drogue {
@@ -23,11 +23,6 @@ fs::path TempDir(const std::string& name) {
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;
-}
-
-fs::path WriteFile(const fs::path& path, const std::string& text) {
-  std::ofstream(path) << text;
-  return path;
 }
 
 TEST(MakeNamedScenario, EveryNamedScenarioButEnterLeaveKeepsTheDrogueInsideBothImages) {
@@ -316,124 +311,6 @@ TEST(RenderScenarioFrame, GroundTruthSurvivesTheDatasetFiles) {
   const Dataset dataset = Dataset::Open(dir.string());
   EXPECT_EQ(dataset.num_frames(), 2);
   EXPECT_TRUE(dataset.Load(1).error.empty());
-}
-
-TEST(LoadScenarioFile, ReadsASweepWithOverridesAndARelativeCalibration) {
-  const fs::path dir = TempDir("sweep");
-  WriteStereoRig(SmallPaperRig({320, 240}), (dir / "rig.yaml").string());
-  const fs::path file = WriteFile(dir / "sweep.yaml", R"(%YAML:1.0
----
-name: my-sweep
-seed: 9
-calibration: rig.yaml
-model: { depth_mm: 110, num_bands: 6 }
-render: { supersampling: 2 }
-sensor: { read_noise_gray: 3.5, enabled: 0 }
-lighting: { direction_to_light: [0, 0, -1], ambient: 0.5 }
-background: { image: "", distance_mm: 7000, offset_mm: [10, 20] }
-sweep: { start_mm: [-100, 0, 2000], end_mm: [100, 0, 2000], steps: 5, yaw_deg: 4 }
-)");
-  const Scenario s = LoadScenarioFile(file.string());
-  EXPECT_EQ(s.name, "my-sweep");
-  EXPECT_EQ(s.seed, 9u);
-  EXPECT_EQ(s.rig.image_size, SmallPaperRig({320, 240}).image_size);
-  EXPECT_DOUBLE_EQ(s.model.depth_mm, 110);
-  EXPECT_EQ(s.model.num_bands, 6);
-  EXPECT_EQ(s.render.supersampling, 2);
-  ASSERT_EQ(s.frames.size(), 5u);
-  EXPECT_NEAR(s.frames[1].pose.rim_center_in_left_mm[0], -50, 1e-9);
-  EXPECT_NEAR(AxisInLeft(s.frames[0].pose)[0], std::sin(4 * CV_PI / 180), 1e-12);
-  EXPECT_DOUBLE_EQ(s.frames[0].sensor.read_noise_gray, 3.5);
-  EXPECT_FALSE(s.frames[0].sensor.enabled);
-  EXPECT_DOUBLE_EQ(s.frames[0].lighting.ambient, 0.5);
-  EXPECT_EQ(s.frames[0].background.image, "");
-  EXPECT_DOUBLE_EQ(s.frames[0].background.offset_mm[1], 20);
-}
-
-TEST(LoadScenarioFile, ReadsPosesAndSkipsThoseOutsideTheImages) {
-  const fs::path file = WriteFile(TempDir("poses") / "poses.yaml", R"(%YAML:1.0
----
-poses:
-  - { position_mm: [0, 0, 2000] }
-  - { position_mm: [50, -40, 2500], yaw_deg: 10, roll_deg: 45 }
-  - { position_mm: [3000, 0, 2000] }
-  - { position_mm: [0, 0, 2000], visible: 0 }
-)");
-  const Scenario s = LoadScenarioFile(file.string());
-  EXPECT_EQ(s.name, "poses");
-  EXPECT_EQ(s.frames.size(), 3u);
-  EXPECT_EQ(s.skipped_frames, 1);
-  EXPECT_FALSE(s.frames[2].drogue_visible);
-}
-
-TEST(LoadScenarioFile, ReadsTheProbeForEveryFrameAndRequiresItsEnds) {
-  const fs::path dir = TempDir("probe");
-  const fs::path file = WriteFile(dir / "probe.yaml", R"(%YAML:1.0
----
-probe: { base_mm: [350, 450, 300], tip_mm: [117, 0, 1900], radius_mm: 20 }
-sweep: { start_mm: [0, 0, 2000], end_mm: [100, 0, 2000], steps: 3 }
-)");
-  const Scenario s = LoadScenarioFile(file.string());
-  ASSERT_EQ(s.frames.size(), 3u);
-  for (const ScenarioFrame& f : s.frames) {
-    EXPECT_TRUE(f.probe.enabled);
-    EXPECT_EQ(f.probe.base_in_left_mm, cv::Vec3d(350, 450, 300));
-    EXPECT_EQ(f.probe.tip_in_left_mm, cv::Vec3d(117, 0, 1900));
-    EXPECT_DOUBLE_EQ(f.probe.radius_mm, 20);
-    EXPECT_DOUBLE_EQ(f.probe.albedo, ProbeOptions{}.albedo);
-  }
-  EXPECT_FALSE(LoadScenarioFile(WriteFile(dir / "none.yaml", R"(%YAML:1.0
----
-poses: [ { position_mm: [0, 0, 2000] } ]
-)").string()).frames[0].probe.enabled);
-  const fs::path bad = WriteFile(dir / "bad.yaml", R"(%YAML:1.0
----
-probe: { base_mm: [350, 450, 300] }
-poses: [ { position_mm: [0, 0, 2000] } ]
-)");
-  try {
-    LoadScenarioFile(bad.string());
-    FAIL() << "expected InputError";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("probe.tip_mm"), std::string::npos) << e.what();
-  }
-}
-
-TEST(LoadScenarioFile, MissingKeyThrowsNamingTheFileAndTheKey) {
-  const fs::path file = WriteFile(TempDir("bad") / "bad.yaml", R"(%YAML:1.0
----
-sweep: { start_mm: [0, 0, 2000], end_mm: [100, 0, 2000] }
-)");
-  try {
-    LoadScenarioFile(file.string());
-    FAIL() << "expected InputError";
-  } catch (const InputError& e) {
-    const std::string message = e.what();
-    EXPECT_NE(message.find(file.string()), std::string::npos) << message;
-    EXPECT_NE(message.find("sweep.steps"), std::string::npos) << message;
-  }
-}
-
-TEST(LoadScenarioFile, UnreadableOrMalformedFilesThrowInputError) {
-  const fs::path dir = TempDir("malformed");
-  EXPECT_THROW(LoadScenarioFile((dir / "absent.yaml").string()), InputError);
-  const fs::path garbage = WriteFile(dir / "garbage.yaml", "%YAML:1.0\n---\nposes: [ { position_mm: [1, 2 }\n");
-  EXPECT_THROW(LoadScenarioFile(garbage.string()), InputError);
-  const fs::path wrong = WriteFile(dir / "wrong.yaml", "%YAML:1.0\n---\nposes:\n  - { position_mm: [1, 2] }\n");
-  try {
-    LoadScenarioFile(wrong.string());
-    FAIL() << "expected InputError";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("poses[0].position_mm"), std::string::npos) << e.what();
-  }
-}
-
-TEST(LoadScenarioFile, TheCommittedExampleFilesLoad) {
-  for (const char* name : {"sweep-horizontal.yaml", "poses-tilted.yaml", "probe-fixed.yaml"}) {
-    const Scenario s = LoadScenarioFile(std::string(DROGUE_DATA_DIR) + "/scenarios/" + name);
-    EXPECT_FALSE(s.frames.empty()) << name;
-    EXPECT_EQ(s.skipped_frames, 0) << name;
-  }
 }
 
 }  // namespace

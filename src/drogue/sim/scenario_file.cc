@@ -1,0 +1,233 @@
+#include "drogue/sim/scenario_file.h"
+
+#include <cmath>
+#include <filesystem>
+
+#include "drogue/camera/calibration_io.h"
+#include "drogue/util/error.h"
+
+namespace drogue {
+namespace {
+
+// Reading of scenario files: every error names the file and the key.
+class FileReader {
+ public:
+  explicit FileReader(std::string path) : path_(std::move(path)) {}
+
+  [[noreturn]] void Fail(const std::string& key, const std::string& problem) const {
+    throw InputError(path_ + ": key '" + key + "' " + problem);
+  }
+  const cv::FileNode& Required(const cv::FileNode& node, const std::string& key) const {
+    if (node.empty() || node.isNone()) Fail(key, "is missing");
+    return node;
+  }
+  double Number(const cv::FileNode& node, const std::string& key) const {
+    Required(node, key);
+    if (!node.isReal() && !node.isInt()) Fail(key, "must be a number");
+    return static_cast<double>(node);
+  }
+  template <typename T>
+  void Optional(const cv::FileNode& parent, const char* name, const std::string& prefix,
+                T* value) const {
+    const cv::FileNode node = parent[name];
+    if (node.empty() || node.isNone()) return;
+    const double number = Number(node, prefix + name);
+    if constexpr (std::is_same_v<T, bool>) {
+      *value = number != 0;
+    } else {
+      *value = static_cast<T>(number);
+    }
+  }
+  template <int N>
+  cv::Vec<double, N> Vector(const cv::FileNode& node, const std::string& key) const {
+    Required(node, key);
+    if (!node.isSeq() || static_cast<int>(node.size()) != N) {
+      Fail(key, "must be a list of " + std::to_string(N) + " numbers");
+    }
+    cv::Vec<double, N> v;
+    for (int i = 0; i < N; ++i) v[i] = Number(node[i], key + "[" + std::to_string(i) + "]");
+    return v;
+  }
+  template <int N>
+  void OptionalVector(const cv::FileNode& parent, const char* name, const std::string& prefix,
+                      cv::Vec<double, N>* value) const {
+    const cv::FileNode node = parent[name];
+    if (!node.empty() && !node.isNone()) *value = Vector<N>(node, prefix + name);
+  }
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+};
+
+void ReadModel(const FileReader& r, const cv::FileNode& n, DrogueModel* m) {
+  const std::string p = "model.";
+  r.Optional(n, "rim_diameter_mm", p, &m->rim_diameter_mm);
+  r.Optional(n, "throat_diameter_mm", p, &m->throat_diameter_mm);
+  r.Optional(n, "depth_mm", p, &m->depth_mm);
+  r.Optional(n, "hole_diameter_mm", p, &m->hole_diameter_mm);
+  r.Optional(n, "rim_annulus_width_mm", p, &m->rim_annulus_width_mm);
+  r.Optional(n, "num_bands", p, &m->num_bands);
+  r.Optional(n, "num_struts", p, &m->num_struts);
+  r.Optional(n, "strut_width_mm", p, &m->strut_width_mm);
+  r.Optional(n, "light_albedo", p, &m->light_albedo);
+  r.Optional(n, "dark_albedo", p, &m->dark_albedo);
+  r.Optional(n, "face_albedo", p, &m->face_albedo);
+  r.Optional(n, "hole_albedo", p, &m->hole_albedo);
+  r.Optional(n, "texture_contrast", p, &m->texture_contrast);
+  r.Optional(n, "texture_cell_mm", p, &m->texture_cell_mm);
+  r.Optional(n, "texture_seed", p, &m->texture_seed);
+}
+
+void ReadSensor(const FileReader& r, const cv::FileNode& n, SensorOptions* s) {
+  const std::string p = "sensor.";
+  r.Optional(n, "enabled", p, &s->enabled);
+  r.Optional(n, "blur_sigma_px", p, &s->blur_sigma_px);
+  r.Optional(n, "gain_left", p, &s->gain_left);
+  r.Optional(n, "gain_right", p, &s->gain_right);
+  r.Optional(n, "read_noise_gray", p, &s->read_noise_gray);
+  r.Optional(n, "shot_noise_gray", p, &s->shot_noise_gray);
+}
+
+void ReadLighting(const FileReader& r, const cv::FileNode& n, Lighting* l) {
+  const std::string p = "lighting.";
+  r.OptionalVector<3>(n, "direction_to_light", p, &l->direction_to_light_in_left);
+  r.Optional(n, "directional", p, &l->directional);
+  r.Optional(n, "ambient", p, &l->ambient);
+}
+
+void ReadBackground(const FileReader& r, const cv::FileNode& n, BackgroundOptions* b) {
+  const std::string p = "background.";
+  const cv::FileNode image = n["image"];
+  if (!image.empty() && !image.isNone()) {
+    if (!image.isString()) r.Fail(p + "image", "must be a string");
+    b->image = static_cast<std::string>(image);
+  }
+  r.Optional(n, "distance_mm", p, &b->distance_mm);
+  r.Optional(n, "mm_per_texel", p, &b->mm_per_texel);
+  r.OptionalVector<2>(n, "offset_mm", p, &b->offset_mm);
+  r.Optional(n, "brightness", p, &b->brightness);
+  r.Optional(n, "seed", p, &b->seed);
+}
+
+// The `probe` block: present = enabled; base_mm and tip_mm are required.
+void ReadProbe(const FileReader& r, const cv::FileNode& n, ProbeOptions* probe) {
+  if (n.empty() || n.isNone()) return;
+  const std::string p = "probe.";
+  probe->enabled = true;
+  probe->base_in_left_mm = r.Vector<3>(n["base_mm"], p + "base_mm");
+  probe->tip_in_left_mm = r.Vector<3>(n["tip_mm"], p + "tip_mm");
+  r.Optional(n, "radius_mm", p, &probe->radius_mm);
+  r.Optional(n, "albedo", p, &probe->albedo);
+}
+
+// Adds the frame unless the drogue would leave an image.
+void AddFilePose(Scenario* s, const ScenarioFrame& defaults, const DroguePose& pose, bool visible) {
+  ScenarioFrame frame = defaults;
+  frame.pose = pose;
+  frame.drogue_visible = visible;
+  if (visible && !ProjectDrogueBoxes(s->rig, s->model, pose, kScenarioInsideMarginPx).inside_images) {
+    ++s->skipped_frames;
+    return;
+  }
+  s->frames.push_back(frame);
+}
+
+// The `poses` list: one frame per entry.
+void ReadPoses(const FileReader& r, const cv::FileNode& poses, const ScenarioFrame& defaults,
+               Scenario* s) {
+  if (!poses.isSeq()) r.Fail("poses", "must be a list");
+  for (int i = 0; i < static_cast<int>(poses.size()); ++i) {
+    const cv::FileNode p = poses[i];
+    const std::string prefix = "poses[" + std::to_string(i) + "].";
+    double yaw = 0, pitch = 0, roll = 0;
+    bool visible = true;
+    r.Optional(p, "yaw_deg", prefix, &yaw);
+    r.Optional(p, "pitch_deg", prefix, &pitch);
+    r.Optional(p, "roll_deg", prefix, &roll);
+    r.Optional(p, "visible", prefix, &visible);
+    AddFilePose(s, defaults,
+                FacingPose(r.Vector<3>(p["position_mm"], prefix + "position_mm"), yaw, pitch, roll),
+                visible);
+  }
+}
+
+// The `sweep` block: `steps` rim centers evenly spaced from start_mm to end_mm (both included).
+void ReadSweep(const FileReader& r, const cv::FileNode& sweep, const ScenarioFrame& defaults,
+               Scenario* s) {
+  const cv::Vec3d start = r.Vector<3>(sweep["start_mm"], "sweep.start_mm");
+  const cv::Vec3d end = r.Vector<3>(sweep["end_mm"], "sweep.end_mm");
+  const double steps = r.Number(sweep["steps"], "sweep.steps");
+  if (steps < 1 || steps != std::floor(steps)) r.Fail("sweep.steps", "must be a positive integer");
+  double yaw = 0, pitch = 0, roll = 0;
+  r.Optional(sweep, "yaw_deg", "sweep.", &yaw);
+  r.Optional(sweep, "pitch_deg", "sweep.", &pitch);
+  r.Optional(sweep, "roll_deg", "sweep.", &roll);
+  const int count = static_cast<int>(steps);
+  for (int i = 0; i < count; ++i) {
+    const double f = count == 1 ? 0 : static_cast<double>(i) / (count - 1);
+    AddFilePose(s, defaults, FacingPose(start + f * (end - start), yaw, pitch, roll), true);
+  }
+}
+
+}  // namespace
+
+Scenario LoadScenarioFile(const std::string& path) {
+  const FileReader r(path);
+  cv::FileStorage fs;
+  try {
+    fs.open(path, cv::FileStorage::READ);
+  } catch (const cv::Exception& e) {
+    throw InputError(path + ": cannot parse scenario file: " + e.err);
+  }
+  CheckInput(fs.isOpened(), path + ": cannot read scenario file");
+  const cv::FileNode root = fs.root();
+  Scenario s;
+  s.name = std::filesystem::path(path).stem().string();
+  try {
+    const cv::FileNode name = root["name"];
+    if (!name.empty() && !name.isNone()) s.name = static_cast<std::string>(name);
+    r.Optional(root, "seed", "", &s.seed);
+    const cv::FileNode calibration = root["calibration"];
+    if (!calibration.empty() && !calibration.isNone()) {
+      if (!calibration.isString()) r.Fail("calibration", "must be a file name");
+      const std::filesystem::path file = static_cast<std::string>(calibration);
+      s.rig = ReadStereoRig(
+          (file.is_absolute() ? file : std::filesystem::path(path).parent_path() / file).string());
+    }
+    ReadModel(r, root["model"], &s.model);
+    r.Optional(root["render"], "supersampling", "render.", &s.render.supersampling);
+    r.Optional(root["render"], "box_margin_px", "render.", &s.render.box_margin_px);
+    ScenarioFrame defaults;
+    ReadSensor(r, root["sensor"], &defaults.sensor);
+    ReadLighting(r, root["lighting"], &defaults.lighting);
+    ReadBackground(r, root["background"], &defaults.background);
+    ReadProbe(r, root["probe"], &defaults.probe);
+    try {
+      s.model.Check();
+      s.render.Check();
+      defaults.sensor.Check();
+      defaults.lighting.Check();
+      defaults.background.Check();
+      defaults.probe.Check();
+    } catch (const InputError& e) {
+      throw InputError(path + ": " + e.what());
+    }
+
+    const cv::FileNode poses = root["poses"];
+    const cv::FileNode sweep = root["sweep"];
+    const bool has_poses = !poses.empty() && !poses.isNone();
+    const bool has_sweep = !sweep.empty() && !sweep.isNone();
+    if (has_poses == has_sweep) r.Fail("poses", "or 'sweep' (exactly one of them) is required");
+    if (has_poses) {
+      ReadPoses(r, poses, defaults, &s);
+    } else {
+      ReadSweep(r, sweep, defaults, &s);
+    }
+  } catch (const cv::Exception& e) {
+    throw InputError(path + ": " + e.err);
+  }
+  return s;
+}
+
+}  // namespace drogue

@@ -1,0 +1,33 @@
+// Scenario files (LoadScenarioFile): OpenCV FileStorage YAML; every key but one of `poses` /
+// `sweep` is optional; positions are rim centers in the left frame, mm:
+//   name: my-scenario
+//   seed: 7
+//   calibration: calib.yaml          # canonical calibration, relative to this file
+//   model: { rim_diameter_mm: 200, depth_mm: 120, num_bands: 4, texture_seed: 3 }  # any field
+//   render: { supersampling: 4, box_margin_px: 4 }
+//   sensor: { enabled: 1, blur_sigma_px: 0.5, gain_left: 1, gain_right: 0.97,
+//             read_noise_gray: 1.5, shot_noise_gray: 0.04 }
+//   lighting: { direction_to_light: [-0.3, -0.5, -1], directional: 0.75, ambient: 0.35 }
+//   background: { image: building.jpg, distance_mm: 6000, mm_per_texel: 4,
+//                 offset_mm: [0, 0], brightness: 0.8, seed: 1 }
+//   probe: { base_mm: [350, 450, 300], tip_mm: [117, 0, 1900],  # the refueling probe in
+//            radius_mm: 25, albedo: 0.35 }  # every frame (probe.h); present = enabled,
+//                                           # base_mm and tip_mm required (left frame, mm)
+//   poses:                          # a list of frames ...
+//     - { position_mm: [0, 0, 2000], yaw_deg: 0, pitch_deg: 0, roll_deg: 0, visible: 1 }
+//   sweep:                          # ... or a linear sweep
+//     { start_mm: [-200, 0, 2000], end_mm: [200, 0, 2000], steps: 11,
+//       yaw_deg: 0, pitch_deg: 0, roll_deg: 0 }
+// A visible pose whose drogue leaves an image is skipped (sim/scenario.h).
+#pragma once
+
+#include <string>
+
+#include "drogue/sim/scenario.h"
+
+namespace drogue {
+
+// Reads a scenario file (format above). Throws InputError naming the file and the key.
+Scenario LoadScenarioFile(const std::string& path);
+
+}  // namespace drogue

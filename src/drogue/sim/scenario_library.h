@@ -1,0 +1,66 @@
+// The named scenarios (MakeNamedScenario; `seed` keys the noise and any random choice).
+//
+// Positions are given as offsets from the rig axis: the line through the midpoint of the two
+// camera centers, parallel to the left optical axis; "distance" is the rim center's z in the
+// left frame, mm. The paper's robot arm (section 3.1) moves the drogue by +-200 mm in X,
+// +-400 mm in Y and +-100 mm in Z about a nominal 2000 mm, facing the cameras, without
+// rotation. Motion in px/frame is of the coupling center in the left image of the paper's rig
+// (PaperRig); scenario_test checks the ranges given here and prints the figures.
+//
+// - smoke: 2 frames at moderate offsets near 2000 mm (a quick end-to-end check).
+// - paper-horizontal: X sweeps -200..200 mm, 11 steps, at (Y, distance) = (0, 2000),
+//   (-200, 1900), (200, 2100): 33 frames.
+// - paper-vertical: Y sweeps -400..400 mm, 11 steps, at (X, distance) = (0, 2000),
+//   (-100, 1900), (100, 2100): 33 frames.
+// - paper: the 10 groups of section 3.3: 5 horizontal X sweeps (-200..200 mm) and 5 vertical
+//   Y sweeps (-400..400 mm), 10 frames each, each group at its own distance in 1850..2150 mm
+//   and its own cross offset: 100 frames.
+// - offsets: X = 0, +-200, +-400 (Y = 0) and Y = +-200, +-400 (X = 0) at 2000 mm: 9 frames,
+//   for the investigation of paper eq. 2 against the offset.
+// - hard: 40 random frames: yaw/pitch up to +-15 deg, any roll, distance 1500..4000 mm,
+//   stronger blur and noise, gain differences, varying light and backgrounds.
+// - sequence: 30 frames of smooth motion (approach from 3000 to 1800 mm with a lateral
+//   sinusoid and a slow small attitude change), for tracking.
+// - negatives: 20 frames without the drogue (backgrounds only), for detector training.
+// - enter-leave: 74 frames at 2500 mm, facing the rig: the drogue starts wholly left of the
+//   left image (2 frames), enters at its left edge, crosses it, leaves at its right edge, is
+//   wholly outside the left image for a few frames (turning back unseen; the right camera,
+//   whose image of it lies further left, still sees part of it), re-enters at the right edge
+//   and is wholly inside for the last 3 frames. The rim center moves 2% of the image width a
+//   frame horizontally with a +-4% of the height vertical swing: 25-40 px/frame. Frames out
+//   of view, and partly visible ones whose coupling center is outside, have no ground truth.
+// - fast: 40 frames near 2000 mm (1950..2050) on a 1:2 Lissajous figure eight (X +-230 mm,
+//   Y +-80 mm): 25-60 px/frame, small attitude changes (yaw +-4, pitch +-3, roll 0..20 deg).
+// - scale: 40 frames approaching from 4000 to 1500 mm in 30 frames, then backing out to
+//   2000 mm in 10, each part geometric (the image of the drogue grows or shrinks by the same
+//   ratio each frame, at most 3.5%); X +-120 mm, Y 0..80 mm drift, yaw and pitch +-3 deg.
+// - attitude: 40 frames near 2200 mm (2100..2300) with yaw = 15 sin(2 pi i/40) and pitch =
+//   15 cos(2 pi (i-4)/26) deg (both reach +-15), roll 1.5 deg/frame, slow X (+-150 mm, half
+//   a period) and Y (+-80 mm) drift.
+// - occlusion: 30 frames of docking: the drogue slowly moving (X +-20 mm, Y 0..15 mm,
+//   1950 -> 1850 mm, attitude under 3 deg: under 10 px/frame) and the probe (probe.h: 25 mm
+//   radius, albedo 0.35) from a base at (350, 450, 300) mm in the left frame (lower right
+//   of the cameras, out of view in both) pointing at the coupling center, its tip 1000 mm
+//   short of it in frame 0, closing by ~13% a frame to 3 mm in the last. The probe enters
+//   the image at the bottom edge and crosses the drogue from its lower right; seen from the
+//   left camera it is clear of the drogue in frame 0 and covers the whole coupling hole in
+//   the last: heavy occlusion, where an honest estimator says "lost". The ground truth is
+//   unchanged.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "drogue/camera/stereo_rig.h"
+#include "drogue/sim/scenario.h"
+
+namespace drogue {
+
+// Builds a named scenario for `rig` (poses are fitted into its images). Throws InputError
+// for an unknown name (the message lists NamedScenarioNames()).
+Scenario MakeNamedScenario(const std::string& name, std::uint64_t seed = 1,
+                           const StereoRig& rig = PaperRig());
+std::vector<std::string> NamedScenarioNames();
+
+}  // namespace drogue
