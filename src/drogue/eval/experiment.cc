@@ -11,9 +11,7 @@
 
 #include "drogue/center/estimator.h"
 #include "drogue/dataset/dataset.h"
-#include "drogue/eval/plot.h"
-#include "drogue/pipeline/debug_images.h"
-#include "drogue/pipeline/groundtruth_box.h"
+#include "drogue/eval/experiment_figures.h"
 #include "drogue/pipeline/sequence.h"
 #include "drogue/sim/scenario_library.h"
 #include "drogue/util/error.h"
@@ -58,78 +56,10 @@ void RenderDataset(const Scenario& scenario, const std::vector<int>& indices,
   writer.Finish();
 }
 
-double Displacement(const GroundTruthRow& row, const cv::Point2d& rig_axis_mm) {
-  return std::max(std::abs(row.center_in_left_mm.x - rig_axis_mm.x),
-                  std::abs(row.center_in_left_mm.y - rig_axis_mm.y));
-}
-
-// The figures of one frame: the one with the largest displacement (where the methods differ
-// most). Returns the paths written; notes what it could not draw.
-std::vector<std::string> WriteFigures(const ExperimentOptions& options, const Dataset& dataset,
-                                      const std::vector<FrameResult>& results,
-                                      const cv::Point2d& rig_axis_mm,
-                                      std::vector<std::string>& notes) {
-  std::vector<std::string> plots;
-  const std::string& out = options.out_dir;
-  const std::vector<GroundTruthRow>& truth = dataset.ground_truth();
-  if (truth.empty()) return plots;
-  const GroundTruthRow row = *std::max_element(
-      truth.begin(), truth.end(), [&](const GroundTruthRow& a, const GroundTruthRow& b) {
-        return Displacement(a, rig_axis_mm) < Displacement(b, rig_axis_mm);
-      });
-  const Dataset::Frame frame = dataset.Load(row.frame);
-  if (!frame.error.empty()) {
-    notes.push_back("figures: " + frame.error);
-    return plots;
-  }
-  const cv::Rect2d image(0, 0, dataset.rig().image_size.width, dataset.rig().image_size.height);
-  const cv::Rect2d box = GroundTruthBox(dataset.rig(), row) & image;
-
-  // Fig. 3 and 4: the paper method's depth map and midline fits.
-  LocateOptions locate;
-  locate.method = "paper";
-  const LocateResult located = Locator(locate, dataset.rig()).Locate(frame.left, frame.right, box);
-  WriteDebugImages(out + "/frame_debug", located);
-  plots.push_back(out + "/frame_debug");
-  const std::string frame_name = "frame " + std::to_string(row.frame);
-  if (!GnuplotAvailable()) {
-    notes.push_back("gnuplot not found: error_vs_displacement.png, depth_map.png and "
-                    "midline_*.png not drawn (apt-get install gnuplot-nox)");
-  } else {
-    if (PlotDepthMap(out, located.depth)) plots.push_back(out + "/depth_map.png");
-    if (PlotMidlineFit(out, "midline_horizontal", frame_name + ": horizontal midline",
-                       located.center.horizontal)) {
-      plots.push_back(out + "/midline_horizontal.png");
-    }
-    if (PlotMidlineFit(out, "midline_vertical", frame_name + ": vertical midline",
-                       located.center.vertical)) {
-      plots.push_back(out + "/midline_vertical.png");
-    }
-  }
-
-  // Fig. 5: ground truth and every method's center on the image.
-  std::vector<std::pair<std::string, cv::Point2d>> centers;
-  double max_error_px = 0;
-  for (const std::string& method : options.methods) {
-    for (const FrameResult& r : results) {
-      if (r.method != method || r.frame != row.frame) continue;
-      if (r.ok) {
-        centers.emplace_back(method, *r.center_px);
-        max_error_px = std::max(max_error_px, cv::norm(*r.center_px - row.center_px));
-      }
-      break;
-    }
-  }
-  DrawCenterOverlay(out + "/center_overlay_drogue.png", frame.left, box, 3, row.center_px, centers);
-  plots.push_back(out + "/center_overlay_drogue.png");
-  const int half = std::clamp(static_cast<int>(std::ceil(1.5 * max_error_px)), 6,
-                              static_cast<int>(box.width / 2));
-  const cv::Rect zoom(cvRound(row.center_px.x) - half, cvRound(row.center_px.y) - half,
-                      2 * half + 1, 2 * half + 1);
-  DrawCenterOverlay(out + "/center_overlay.png", frame.left, zoom,
-                    std::max(1, 640 / zoom.width), row.center_px, centers);
-  plots.push_back(out + "/center_overlay.png");
-  return plots;
+// (X, Y) of the rig axis (experiment.h), mm.
+cv::Point2d RigAxisMm(const StereoRig& rig) {
+  const cv::Vec3d axis = rig.RightCenterInLeftMm() / 2;
+  return {axis[0], axis[1]};
 }
 
 std::string Cell(const std::optional<double>& value, const char* format = "%.4f") {
@@ -157,62 +87,6 @@ std::string FormatRows(const std::vector<std::vector<std::string>>& rows) {
   return text;
 }
 
-}  // namespace
-
-void ExperimentOptions::Check() const {
-  CheckInput(!suite.empty(), "experiment: suite must name a scenario");
-  CheckInput(!methods.empty(), "experiment: methods must not be empty");
-  const std::vector<std::string>& known = CenterMethodNames();
-  std::string list;
-  for (const std::string& name : known) list += (list.empty() ? "" : ", ") + name;
-  std::set<std::string> seen;
-  for (const std::string& method : methods) {
-    CheckInput(std::find(known.begin(), known.end(), method) != known.end(),
-               "experiment: methods: unknown method '" + method + "' (known: " + list + ")");
-    CheckInput(seen.insert(method).second,
-               "experiment: methods: '" + method + "' is given twice");
-  }
-  CheckInput(frames_per_group >= 1 && frames_per_group <= kExperimentGroupSize,
-             "experiment: frames_per_group must be in 1.." + std::to_string(kExperimentGroupSize));
-  CheckInput(!out_dir.empty(), "experiment: out_dir must be given");
-}
-
-std::vector<MethodDisplacement> ErrorByDisplacement(const std::vector<GroundTruthRow>& truth,
-                                                    const std::vector<FrameResult>& results,
-                                                    const std::vector<std::string>& methods,
-                                                    const cv::Point2d& rig_axis_mm) {
-  std::map<int, const GroundTruthRow*> by_frame;
-  double max_mm = 0;
-  for (const GroundTruthRow& row : truth) {
-    by_frame[row.frame] = &row;
-    max_mm = std::max(max_mm, Displacement(row, rig_axis_mm));
-  }
-  const int num_bins = static_cast<int>(max_mm / kDisplacementBinMm) + 1;
-  std::vector<MethodDisplacement> out;
-  for (const std::string& method : methods) {
-    std::vector<double> sum_sq(num_bins, 0);
-    std::vector<int> counts(num_bins, 0);
-    std::set<int> seen;
-    for (const FrameResult& r : results) {
-      if (r.method != method || !seen.insert(r.frame).second || !r.ok) continue;
-      const auto it = by_frame.find(r.frame);
-      if (it == by_frame.end()) continue;
-      const int bin = static_cast<int>(Displacement(*it->second, rig_axis_mm) / kDisplacementBinMm);
-      const cv::Point2d error = *r.center_px - it->second->center_px;
-      sum_sq[bin] += error.dot(error);
-      ++counts[bin];
-    }
-    MethodDisplacement m{method, {}};
-    for (int b = 0; b < num_bins; ++b) {
-      DisplacementBin bin{b * kDisplacementBinMm, (b + 1) * kDisplacementBinMm, counts[b], {}};
-      if (counts[b] > 0) bin.rms_radial_px = std::sqrt(sum_sq[b] / counts[b]);
-      m.bins.push_back(bin);
-    }
-    out.push_back(m);
-  }
-  return out;
-}
-
 // Per method: of the frames whose drogue lies wholly inside both images and whose result
 // carries a box, how many boxes (the compensated ROI) contain the whole projected outline
 // (section 3.2: compensation is there so that the ROI covers the drogue). {covered, frames}.
@@ -233,77 +107,112 @@ std::pair<int, int> RoiCoverage(const Scenario& scenario, const std::vector<Fram
   return {covered, frames};
 }
 
-ExperimentResult RunExperiment(const ExperimentOptions& options,
-                               const ExperimentProgress& progress) {
-  options.Check();
-  const Timer total;
-  ExperimentResult result;
-  const std::string& out = options.out_dir;
-  std::error_code error;
-  std::filesystem::create_directories(out, error);
-  CheckInput(!error, out + ": cannot create the directory: " + error.message());
-
-  const Scenario scenario = MakeNamedScenario(options.suite, options.seed);
-  const std::vector<int> indices =
-      SampleFrames(static_cast<int>(scenario.frames.size()), options.frames_per_group);
-  CheckInput(!indices.empty(), "experiment: scenario " + options.suite + " has no frames");
-  result.frames = static_cast<int>(indices.size());
-  const std::string data_dir = out + "/data";
-  std::filesystem::remove_all(data_dir, error);  // a previous run's frames must not mix in
-  Timer stage;
-  RenderDataset(scenario, indices, data_dir, progress);
-  result.render_s = stage.ElapsedMs() / 1000;
-
-  stage.Restart();
-  const Dataset dataset = Dataset::Open(data_dir);
-  const std::string results_path = out + "/results.jsonl";
-  std::vector<std::pair<std::string, SequenceSummary>> summaries;
-  std::vector<double> run_s;
-  {
-    ResultsWriter writer(results_path);
-    for (const std::string& method : options.methods) {
-      SequenceOptions sequence;
-      sequence.locate.method = method;
-      sequence.box_from_groundtruth = options.box_from_groundtruth;
-      const Timer method_timer;
-      if (progress) progress("run " + method, 0, dataset.num_frames());
-      DatasetSource source(dataset);
-      summaries.emplace_back(method, RunSequence(sequence, source, writer, [&](const SequenceProgress& p) {
-                               if (progress) progress("run " + method, p.done, p.total);
-                             }));
-      run_s.push_back(method_timer.ElapsedMs() / 1000);
-    }
+// Runs every method on the dataset through the sequence runner, all results into
+// `results_path`; returns each run's summary and its times in `timing`, in options.methods order.
+std::vector<SequenceSummary> RunMethods(const ExperimentOptions& options, const Dataset& dataset,
+                                        const std::string& results_path,
+                                        const ExperimentProgress& progress,
+                                        std::vector<MethodTiming>& timing) {
+  std::vector<SequenceSummary> summaries;
+  ResultsWriter writer(results_path);
+  for (const std::string& method : options.methods) {
+    SequenceOptions sequence;
+    sequence.locate.method = method;
+    sequence.box_from_groundtruth = options.box_from_groundtruth;
+    const Timer method_timer;
+    if (progress) progress("run " + method, 0, dataset.num_frames());
+    DatasetSource source(dataset);
+    summaries.push_back(RunSequence(sequence, source, writer, [&](const SequenceProgress& p) {
+      if (progress) progress("run " + method, p.done, p.total);
+    }));
+    timing.push_back({method, method_timer.ElapsedMs() / 1000, summaries.back().timing});
   }
-  result.run_s = stage.ElapsedMs() / 1000;
+  return summaries;
+}
 
-  ReadReport read_report;
-  const std::vector<FrameResult> results = ReadResults(results_path, &read_report);
+// The results against the ground truth: Evaluate's report, the error by displacement and
+// the stage-1 figures of each method.
+void Measure(const ExperimentOptions& options, const Scenario& scenario, const Dataset& dataset,
+             const std::vector<FrameResult>& results, const ReadReport& read_report,
+             const std::vector<SequenceSummary>& summaries, ExperimentResult& result) {
   result.report = Evaluate(dataset.ground_truth(), results, read_report);
-  const cv::Vec3d axis = dataset.rig().RightCenterInLeftMm() / 2;
-  const cv::Point2d rig_axis_mm(axis[0], axis[1]);
-  result.displacement =
-      ErrorByDisplacement(dataset.ground_truth(), results, options.methods, rig_axis_mm);
-  if (options.plots) {
-    if (GnuplotAvailable()) {
-      if (PlotErrorVsDisplacement(out, result.displacement)) {
-        result.plots.push_back(out + "/error_vs_displacement.png");
-      }
-    }
-    const std::vector<std::string> figures =
-        WriteFigures(options, dataset, results, rig_axis_mm, result.notes);
-    result.plots.insert(result.plots.end(), figures.begin(), figures.end());
+  result.displacement = ErrorByDisplacement(dataset.ground_truth(), results, options.methods,
+                                            RigAxisMm(dataset.rig()));
+  for (std::size_t m = 0; m < options.methods.size(); ++m) {
+    const auto [covered, roi_frames] = RoiCoverage(scenario, results, options.methods[m]);
+    result.stage_one.push_back(
+        {options.methods[m], summaries[m].detections, covered, roi_frames});
   }
-  if (options.box_from_groundtruth) {
-    result.notes.push_back("stage 1 (detection + tracking) replaced by the ground-truth box");
-  }
-  result.total_s = total.ElapsedMs() / 1000;
+}
 
-  nlohmann::json& j = result.json;
+}  // namespace
+
+void ExperimentOptions::Check() const {
+  CheckInput(!suite.empty(), "experiment: suite must name a scenario");
+  CheckInput(!methods.empty(), "experiment: methods must not be empty");
+  const std::vector<std::string>& known = CenterMethodNames();
+  std::string list;
+  for (const std::string& name : known) list += (list.empty() ? "" : ", ") + name;
+  std::set<std::string> seen;
+  for (const std::string& method : methods) {
+    CheckInput(std::find(known.begin(), known.end(), method) != known.end(),
+               "experiment: methods: unknown method '" + method + "' (known: " + list + ")");
+    CheckInput(seen.insert(method).second,
+               "experiment: methods: '" + method + "' is given twice");
+  }
+  CheckInput(frames_per_group >= 1 && frames_per_group <= kExperimentGroupSize,
+             "experiment: frames_per_group must be in 1.." + std::to_string(kExperimentGroupSize));
+  CheckInput(!out_dir.empty(), "experiment: out_dir must be given");
+}
+
+double LateralDisplacementMm(const GroundTruthRow& row, const cv::Point2d& rig_axis_mm) {
+  return std::max(std::abs(row.center_in_left_mm.x - rig_axis_mm.x),
+                  std::abs(row.center_in_left_mm.y - rig_axis_mm.y));
+}
+
+std::vector<MethodDisplacement> ErrorByDisplacement(const std::vector<GroundTruthRow>& truth,
+                                                    const std::vector<FrameResult>& results,
+                                                    const std::vector<std::string>& methods,
+                                                    const cv::Point2d& rig_axis_mm) {
+  std::map<int, const GroundTruthRow*> by_frame;
+  double max_mm = 0;
+  for (const GroundTruthRow& row : truth) {
+    by_frame[row.frame] = &row;
+    max_mm = std::max(max_mm, LateralDisplacementMm(row, rig_axis_mm));
+  }
+  const int num_bins = static_cast<int>(max_mm / kDisplacementBinMm) + 1;
+  std::vector<MethodDisplacement> out;
+  for (const std::string& method : methods) {
+    std::vector<double> sum_sq(num_bins, 0);
+    std::vector<int> counts(num_bins, 0);
+    std::set<int> seen;
+    for (const FrameResult& r : results) {
+      if (r.method != method || !seen.insert(r.frame).second || !r.ok) continue;
+      const auto it = by_frame.find(r.frame);
+      if (it == by_frame.end()) continue;
+      const int bin = static_cast<int>(LateralDisplacementMm(*it->second, rig_axis_mm) / kDisplacementBinMm);
+      const cv::Point2d error = *r.center_px - it->second->center_px;
+      sum_sq[bin] += error.dot(error);
+      ++counts[bin];
+    }
+    MethodDisplacement m{method, {}};
+    for (int b = 0; b < num_bins; ++b) {
+      DisplacementBin bin{b * kDisplacementBinMm, (b + 1) * kDisplacementBinMm, counts[b], {}};
+      if (counts[b] > 0) bin.rms_radial_px = std::sqrt(sum_sq[b] / counts[b]);
+      m.bins.push_back(bin);
+    }
+    out.push_back(m);
+  }
+  return out;
+}
+
+nlohmann::json ToJson(const ExperimentOptions& options, const ExperimentResult& result) {
+  nlohmann::json j;
   j["suite"] = options.suite;
   j["seed"] = options.seed;
   j["frames_per_group"] = options.frames_per_group;
   j["frames"] = result.frames;
-  j["frame_ids"] = indices;
+  j["frame_ids"] = result.frame_ids;
   j["box_from_groundtruth"] = options.box_from_groundtruth;
   j["paper_reference"] = {{"rms_v_px", kPaperRmsVerticalPx}, {"rms_u_px", kPaperRmsHorizontalPx}};
   const nlohmann::json evaluated = ToJson(result.report);
@@ -324,13 +233,11 @@ ExperimentResult RunExperiment(const ExperimentOptions& options,
            {"frames", bin.frames},
            {"rms_radial_px", bin.rms_radial_px ? nlohmann::json(*bin.rms_radial_px) : nullptr}});
     }
-    entry["run_s"] = run_s[m];
-    const auto [covered, roi_frames] = RoiCoverage(scenario, results, options.methods[m]);
-    result.stage_one.push_back(
-        {options.methods[m], summaries[m].second.detections, covered, roi_frames});
-    entry["detector_runs"] = summaries[m].second.detections;
-    entry["roi_covers_drogue"] = {{"covered", covered}, {"frames", roi_frames}};
-    for (const auto& [name, timing] : summaries[m].second.timing) {
+    entry["run_s"] = result.timing[m].run_s;
+    entry["detector_runs"] = result.stage_one[m].detector_runs;
+    entry["roi_covers_drogue"] = {{"covered", result.stage_one[m].roi_covered},
+                                  {"frames", result.stage_one[m].roi_frames}};
+    for (const auto& [name, timing] : result.timing[m].stages) {
       entry["timing_ms"][name] = {{"median", timing.median_ms}, {"p95", timing.p95_ms}};
     }
     j["methods"].push_back(entry);
@@ -338,8 +245,51 @@ ExperimentResult RunExperiment(const ExperimentOptions& options,
   j["timing_s"] = {{"render", result.render_s}, {"run", result.run_s}, {"total", result.total_s}};
   j["plots"] = result.plots;
   j["notes"] = result.notes;
+  return j;
+}
+
+ExperimentResult RunExperiment(const ExperimentOptions& options,
+                               const ExperimentProgress& progress) {
+  options.Check();
+  const Timer total;
+  ExperimentResult result;
+  const std::string& out = options.out_dir;
+  std::error_code error;
+  std::filesystem::create_directories(out, error);
+  CheckInput(!error, out + ": cannot create the directory: " + error.message());
+
+  const Scenario scenario = MakeNamedScenario(options.suite, options.seed);
+  result.frame_ids =
+      SampleFrames(static_cast<int>(scenario.frames.size()), options.frames_per_group);
+  CheckInput(!result.frame_ids.empty(), "experiment: scenario " + options.suite + " has no frames");
+  result.frames = static_cast<int>(result.frame_ids.size());
+  const std::string data_dir = out + "/data";
+  std::filesystem::remove_all(data_dir, error);  // a previous run's frames must not mix in
+  Timer stage;
+  RenderDataset(scenario, result.frame_ids, data_dir, progress);
+  result.render_s = stage.ElapsedMs() / 1000;
+
+  stage.Restart();
+  const Dataset dataset = Dataset::Open(data_dir);
+  const std::string results_path = out + "/results.jsonl";
+  const std::vector<SequenceSummary> summaries =
+      RunMethods(options, dataset, results_path, progress, result.timing);
+  result.run_s = stage.ElapsedMs() / 1000;
+
+  ReadReport read_report;
+  const std::vector<FrameResult> results = ReadResults(results_path, &read_report);
+  Measure(options, scenario, dataset, results, read_report, summaries, result);
+  if (options.plots) {
+    result.plots = WriteExperimentFigures(options, dataset, results, result.displacement,
+                                          RigAxisMm(dataset.rig()), result.notes);
+  }
+  if (options.box_from_groundtruth) {
+    result.notes.push_back("stage 1 (detection + tracking) replaced by the ground-truth box");
+  }
+  result.total_s = total.ElapsedMs() / 1000;
+
   std::ofstream file(out + "/experiment.json");
-  file << j.dump(2) << "\n";
+  file << ToJson(options, result).dump(2) << "\n";
   CheckInput(static_cast<bool>(file), out + "/experiment.json: cannot write");
   result.success = true;
   return result;
@@ -407,7 +357,7 @@ std::string FormatDisplacementTable(const ExperimentResult& result) {
       const auto& own = result.displacement[m].bins[b].rms_radial_px;
       if (ref && own && *own > 0) {
         values.push_back(*ref / *own);
-        line += " " + Cell(values.back(), "%.2f");
+        line.append(" ").append(Cell(values.back(), "%.2f"));
       } else {
         line += " -";
       }

@@ -22,12 +22,14 @@
 #include <cstdint>
 #include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "drogue/center/estimator.h"
 #include "drogue/eval/metrics.h"
+#include "drogue/pipeline/sequence.h"
 
 namespace drogue {
 
@@ -47,7 +49,7 @@ struct ExperimentOptions {
   // Stage 1 replaced by the ground-truth box (SequenceOptions::box_from_groundtruth);
   // off by default: the full pipeline, detection and tracking included.
   bool box_from_groundtruth = false;
-  bool plots = true;            // write the PNG figures (gnuplot for the charts)
+  bool plots = true;            // write the figures (eval/experiment_figures.h)
 
   void Check() const;
 };
@@ -72,17 +74,25 @@ struct MethodStageOne {
   int roi_frames = 0;           // frames with a box and the drogue wholly inside both images
 };
 
+// Wall-clock times of one method's run.
+struct MethodTiming {
+  std::string method;
+  double run_s = 0;                                        // the whole run, seconds
+  std::vector<std::pair<std::string, StageTiming>> stages;  // per stage (SequenceSummary)
+};
+
 struct ExperimentResult {
   bool success = false;
   std::string message;
   int frames = 0;                         // frames rendered (and run per method)
+  std::vector<int> frame_ids;             // their scenario frame indices (= dataset frame ids)
   EvalReport report;                      // Evaluate() on OUT/results.jsonl
   std::vector<MethodDisplacement> displacement;  // per method, in options.methods order
   std::vector<MethodStageOne> stage_one;         // per method, in options.methods order
+  std::vector<MethodTiming> timing;              // per method, in options.methods order
   std::vector<std::string> plots;         // paths of the figures written
   std::vector<std::string> notes;         // what was skipped and why (gnuplot missing, ...)
   double render_s = 0, run_s = 0, total_s = 0;  // wall-clock, seconds
-  nlohmann::json json;                    // what OUT/experiment.json holds
 };
 
 // Reports progress: `stage` is "render" or "run <method>", `done` of `total` frames.
@@ -92,6 +102,17 @@ using ExperimentProgress = std::function<void(const std::string& stage, int done
 // OUT; a method that loses frames is not an error (they are counted as lost).
 ExperimentResult RunExperiment(const ExperimentOptions& options,
                                const ExperimentProgress& progress = {});
+
+// What OUT/experiment.json holds: the options (suite, seed, frames_per_group,
+// box_from_groundtruth), frames and frame_ids, paper_reference (Table 1's RMS), the totals of
+// ToJson(result.report), and per method (options.methods order) its ToJson(EvalReport) entry
+// (only "method" for a method without results) with displacement_bins, run_s,
+// detector_runs, roi_covers_drogue {covered, frames} and timing_ms {stage: {median, p95}};
+// then timing_s {render, run, total}, plots and notes.
+nlohmann::json ToJson(const ExperimentOptions& options, const ExperimentResult& result);
+
+// d of the header: max(|X - X_axis|, |Y - Y_axis|) of the ground-truth center, mm.
+double LateralDisplacementMm(const GroundTruthRow& row, const cv::Point2d& rig_axis_mm);
 
 // The radial error per displacement bin (see above) of each method's first result per
 // frame; frames without ground truth are left out. `rig_axis_mm` is (X, Y) of the rig axis.

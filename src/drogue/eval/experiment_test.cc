@@ -6,9 +6,12 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
 
+#include "drogue/dataset/dataset.h"
 #include "drogue/dataset/groundtruth.h"
 #include "drogue/dataset/results.h"
+#include "drogue/eval/experiment_figures.h"
 #include "drogue/eval/plot.h"
+#include "drogue/sim/scenario_library.h"
 #include "drogue/util/error.h"
 
 namespace drogue {
@@ -154,6 +157,111 @@ TEST(Experiment, SmokeRunWritesJsonWhoseFiguresAreEvaluateOfTheWrittenResults) {
     EXPECT_NE(table.find(row), std::string::npos) << table;
   }
   EXPECT_NE(FormatDisplacementTable(result).find("box / paper"), std::string::npos);
+}
+
+TEST(ExperimentJson, HoldsTheOptionsAndEveryMethodsFiguresInMethodOrder) {
+  ExperimentOptions options;
+  options.suite = "s";
+  options.seed = 7;
+  options.frames_per_group = 2;
+  options.methods = {"a", "b"};
+  options.box_from_groundtruth = true;
+  ExperimentResult result;
+  result.frames = 2;
+  result.frame_ids = {3, 8};
+  result.report.ground_truth_frames = 2;
+  result.report.result_lines = 3;
+  MethodMetrics a;
+  a.method = "a";
+  a.frames = 2;
+  a.rms_v_px = 0.5;
+  result.report.methods = {a};  // "b" wrote no results
+  const std::vector<DisplacementBin> bins = {{0, 100, 1, 0.25}, {100, 200, 0, std::nullopt}};
+  result.displacement = {{"a", bins}, {"b", bins}};
+  result.stage_one = {{"a", 2, 1, 2}, {"b", 0, 0, 0}};
+  result.timing = {{"a", 1.5, {{"detect", {3, 4}}}}, {"b", 0.5, {}}};
+  result.plots = {"p.png"};
+  result.notes = {"n"};
+  result.render_s = 1;
+  result.run_s = 2;
+  result.total_s = 3;
+
+  const nlohmann::json j = ToJson(options, result);
+  EXPECT_EQ(j["suite"], "s");
+  EXPECT_EQ(j["seed"], 7);
+  EXPECT_EQ(j["frames_per_group"], 2);
+  EXPECT_EQ(j["box_from_groundtruth"], true);
+  EXPECT_EQ(j["frames"], 2);
+  EXPECT_EQ(j["frame_ids"], nlohmann::json({3, 8}));
+  EXPECT_EQ(j["ground_truth_frames"], 2);
+  EXPECT_EQ(j["result_lines"], 3);
+  EXPECT_DOUBLE_EQ(j["paper_reference"]["rms_v_px"].get<double>(), kPaperRmsVerticalPx);
+  ASSERT_EQ(j["methods"].size(), 2u);
+  const nlohmann::json& first = j["methods"][0];
+  EXPECT_EQ(first["method"], "a");
+  EXPECT_EQ(first["frames"], 2);
+  EXPECT_DOUBLE_EQ(first["rms_v_px"].get<double>(), 0.5);
+  EXPECT_TRUE(first["rms_u_px"].is_null());
+  ASSERT_EQ(first["displacement_bins"].size(), 2u);
+  EXPECT_DOUBLE_EQ(first["displacement_bins"][0]["rms_radial_px"].get<double>(), 0.25);
+  EXPECT_EQ(first["displacement_bins"][0]["frames"], 1);
+  EXPECT_DOUBLE_EQ(first["displacement_bins"][1]["low_mm"].get<double>(), 100);
+  EXPECT_TRUE(first["displacement_bins"][1]["rms_radial_px"].is_null());
+  EXPECT_DOUBLE_EQ(first["run_s"].get<double>(), 1.5);
+  EXPECT_EQ(first["detector_runs"], 2);
+  EXPECT_EQ(first["roi_covers_drogue"], nlohmann::json({{"covered", 1}, {"frames", 2}}));
+  EXPECT_DOUBLE_EQ(first["timing_ms"]["detect"]["median"].get<double>(), 3);
+  EXPECT_DOUBLE_EQ(first["timing_ms"]["detect"]["p95"].get<double>(), 4);
+  const nlohmann::json& second = j["methods"][1];
+  EXPECT_EQ(second["method"], "b");
+  EXPECT_FALSE(second.contains("frames"));  // no results: no EvalReport entry
+  EXPECT_FALSE(second.contains("timing_ms"));
+  EXPECT_DOUBLE_EQ(second["run_s"].get<double>(), 0.5);
+  EXPECT_EQ(second["displacement_bins"].size(), 2u);
+  EXPECT_EQ(j["timing_s"], nlohmann::json({{"render", 1.0}, {"run", 2.0}, {"total", 3.0}}));
+  EXPECT_EQ(j["plots"], nlohmann::json({"p.png"}));
+  EXPECT_EQ(j["notes"], nlohmann::json({"n"}));
+}
+
+TEST(ExperimentFigures, OverlaysTheFrameOfLargestDisplacementZoomedToItsLargestError) {
+  const std::string out = TempDir("drogue_experiment_figures_test");
+  const Scenario scenario = MakeNamedScenario("smoke", 1, SmallPaperRig({320, 240}));
+  {
+    DatasetWriter writer(out + "/data", scenario.rig);
+    for (int i = 0; i < static_cast<int>(scenario.frames.size()); ++i) {
+      const StereoFrame frame = RenderScenarioFrame(scenario, i);
+      writer.Add(i, frame.left, frame.right, frame.ground_truth);
+    }
+    writer.Finish();
+  }
+  const Dataset dataset = Dataset::Open(out + "/data");
+  const std::vector<GroundTruthRow>& truth = dataset.ground_truth();
+  ASSERT_EQ(truth.size(), 2u);
+  const cv::Vec3d axis = dataset.rig().RightCenterInLeftMm() / 2;
+  const cv::Point2d axis_mm(axis[0], axis[1]);
+  // smoke's second frame is the farther from the rig axis (120 mm against 80 mm).
+  ASSERT_GT(LateralDisplacementMm(truth[1], axis_mm), LateralDisplacementMm(truth[0], axis_mm));
+  // Frame 1's largest error is 10 px: a zoom of half-width ceil(1.5 * 10) = 15 px, 31 px
+  // wide, enlarged 640 / 31 = 20 times. Frame 0's 2 px error would give 13 px, 49 times.
+  const std::vector<FrameResult> results = {
+      Result(0, "m", truth[0].center_px + cv::Point2d(2, 0)),
+      Result(1, "m", truth[1].center_px + cv::Point2d(6, 8)),
+      Result(1, "lost", std::nullopt),
+  };
+  ExperimentOptions options;
+  options.methods = {"m", "lost"};
+  options.out_dir = out;
+  std::vector<std::string> notes;
+  const std::vector<std::string> plots = WriteExperimentFigures(
+      options, dataset, results,
+      ErrorByDisplacement(truth, results, options.methods, axis_mm), axis_mm, notes);
+  EXPECT_EQ(notes.empty(), GnuplotAvailable());
+  ASSERT_GE(plots.size(), 3u);
+  EXPECT_EQ(plots[plots.size() - 2], out + "/center_overlay_drogue.png");
+  EXPECT_EQ(plots.back(), out + "/center_overlay.png");
+  for (const std::string& path : plots) EXPECT_TRUE(std::filesystem::exists(path)) << path;
+  const cv::Mat zoom = cv::imread(out + "/center_overlay.png", cv::IMREAD_COLOR);
+  EXPECT_EQ(zoom.size(), cv::Size(31 * 20, 31 * 20));
 }
 
 TEST(DrawCenterOverlay, MarksTheGroundTruthAtItsEnlargedPixel) {

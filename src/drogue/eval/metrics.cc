@@ -58,7 +58,6 @@ void SummarizeDelays(const std::vector<Reacquisition>& events, std::optional<dou
   if (!delays.empty()) mean = Mean(delays);
 }
 
-// Appearances and losses while visible over the method's sequence (metrics.h).
 // The temporal figures of the header over consecutive matched ok frames.
 void MeasureTemporal(const std::map<int, const GroundTruthRow*>& truth_by_frame,
                      const std::map<int, const FrameResult*>& result_by_frame, MethodMetrics& m) {
@@ -89,6 +88,7 @@ void MeasureTemporal(const std::map<int, const GroundTruthRow*>& truth_by_frame,
   if (!axis_jitter_deg.empty()) m.axis_jitter_deg = Rms(axis_jitter_deg);
 }
 
+// Appearances and losses while visible over the method's sequence (metrics.h).
 void FindReacquisitions(const std::map<int, const GroundTruthRow*>& truth_by_frame,
                         const std::map<int, const FrameResult*>& result_by_frame,
                         MethodMetrics& m) {
@@ -160,6 +160,29 @@ std::string Fixed(const std::optional<double>& value) {
 
 std::string Whole(const std::optional<int>& value) {
   return value ? std::to_string(*value) : "-";
+}
+
+// Labels left-aligned, cells right-aligned in columns of one width (at least 8); a row
+// without label and cells is a blank line.
+std::string LayOutRows(const std::vector<std::pair<std::string, std::vector<std::string>>>& rows) {
+  std::size_t label_width = 0, cell_width = 8;
+  for (const auto& [label, cells] : rows) {
+    label_width = std::max(label_width, label.size());
+    for (const std::string& cell : cells) cell_width = std::max(cell_width, cell.size());
+  }
+  std::string text;
+  for (const auto& [label, cells] : rows) {
+    if (label.empty() && cells.empty()) {
+      text += "\n";
+      continue;
+    }
+    std::string line = label + std::string(label_width - label.size(), ' ');
+    for (const std::string& cell : cells) {
+      line += "  " + std::string(cell_width - cell.size(), ' ') + cell;
+    }
+    text += line + "\n";
+  }
+  return text;
 }
 
 template <typename T>
@@ -310,27 +333,9 @@ std::string FormatTable(const EvalReport& report) {
   add("reacquire delay max (frames)",
       [](const MethodMetrics& m) { return Whole(m.max_loss_delay_frames); });
   add("never reacquired", [&](const MethodMetrics& m) { return count(m.never_reacquired); });
-
-  std::size_t label_width = 0, cell_width = 8;
-  for (const auto& [label, cells] : rows) {
-    label_width = std::max(label_width, label.size());
-    for (const std::string& cell : cells) cell_width = std::max(cell_width, cell.size());
-  }
-  std::string text = "ground truth: " + count(report.ground_truth_frames) +
-                     " frames; results: " + count(report.result_lines) + " lines, " +
-                     count(report.malformed.size()) + " malformed\n";
-  for (const auto& [label, cells] : rows) {
-    if (label.empty() && cells.empty()) {
-      text += "\n";
-      continue;
-    }
-    std::string line = label + std::string(label_width - label.size(), ' ');
-    for (const std::string& cell : cells) {
-      line += "  " + std::string(cell_width - cell.size(), ' ') + cell;
-    }
-    text += line + "\n";
-  }
-  return text;
+  return "ground truth: " + count(report.ground_truth_frames) + " frames; results: " +
+         count(report.result_lines) + " lines, " + count(report.malformed.size()) +
+         " malformed\n" + LayOutRows(rows);
 }
 
 nlohmann::json ToJson(const EvalReport& report) {

@@ -36,7 +36,7 @@ void RunExperimentCommand(const ExperimentArgs& args) {
                result.frames, result.render_s, result.run_s, result.total_s,
                args.options.out_dir.c_str());
   if (args.json) {
-    std::cout << result.json.dump(2) << "\n";
+    std::cout << ToJson(args.options, result).dump(2) << "\n";
   } else {
     std::cout << "suite " << args.options.suite << ", seed " << args.options.seed << "\n"
               << FormatTable1(result) << "\n"
