@@ -24,8 +24,8 @@
 // ground-truth axis, atan2(|a x a_gt|, a . a_gt) (both point from the rim plane into the
 // drogue). ok_without_axis counts the matched ok frames that report no axis.
 //
-// Temporal behaviour (issue 6, for --filter kalman): over pairs of consecutive frames f-1, f
-// that are both matched ok frames with center_mm, with e = X - X_gt (mm),
+// Temporal behaviour (what the temporal filter, --filter kalman, changes): over pairs of
+// consecutive frames f-1, f that are both matched ok frames with center_mm, e = X - X_gt (mm),
 //   jitter_mm = RMS |e_f - e_{f-1}| (how much the error changes from frame to frame),
 //   lag_frames = mean of -(e_f . v) / |v|² over the pairs where the truth moved, v =
 //   X_gt(f) - X_gt(f-1), |v| >= 1 mm (0: no lag; 1: the estimate trails by one frame),
@@ -33,8 +33,8 @@
 // the frame-to-frame rotations of the result's and the true axis, |(a_f - a_{f-1}) -
 // (g_f - g_{f-1})| in degrees (small angles).
 //
-// Stage 1 (issues 4 and 6). A matched frame is found when its result is ok and its box_px
-// contains the ground-truth center_px (closed box: x <= u <= x + w, y <= v <= y + h).
+// Stage 1 (detection and tracking). A matched frame is found when its result is ok and its
+// box_px contains the ground-truth center_px (closed box: x <= u <= x + w, y <= v <= y + h).
 //   - wrong_box_frames: the matched ok frames that are not found (no box, or the box misses).
 //   - false_ok_frames: ok results whose frame has no ground truth (a center reported while
 //     the drogue's center is out of view); they are in without_ground_truth_frames too.

@@ -1,4 +1,4 @@
-// The receiver's refueling probe: the occluder of the docking scenarios (issue 6).
+// The receiver's refueling probe: the occluder of the docking scenarios.
 //
 // Geometry, in the left camera frame: a solid cylinder of radius_mm around the segment from
 // base_in_left_mm towards tip_in_left_mm, closed by a flat disc at the base and by a
