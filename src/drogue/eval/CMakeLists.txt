@@ -1,4 +1,4 @@
-drogue_add_module(eval SRCS metrics.cc experiment.cc plot.cc
+drogue_add_module(eval SRCS metrics.cc experiment.cc plot.cc budget.cc
   DEPS drogue_pipeline drogue_sim drogue_dataset drogue_util nlohmann_json::nlohmann_json
        ${OpenCV_LIBS})
 drogue_add_test(eval metrics SRCS metrics_test.cc DEPS drogue_eval)

@@ -283,6 +283,7 @@ ExperimentResult RunExperiment(const ExperimentOptions& options,
   const cv::Point2d rig_axis_mm(axis[0], axis[1]);
   result.displacement =
       ErrorByDisplacement(dataset.ground_truth(), results, options.methods, rig_axis_mm);
+  result.budget = ComputeStageBudget(scenario, dataset, results, options.methods);
   if (options.plots) {
     if (GnuplotAvailable()) {
       if (PlotErrorVsDisplacement(out, result.displacement)) {

@@ -27,6 +27,7 @@
 #include <nlohmann/json.hpp>
 
 #include "drogue/center/estimator.h"
+#include "drogue/eval/budget.h"
 #include "drogue/eval/metrics.h"
 
 namespace drogue {
@@ -79,6 +80,7 @@ struct ExperimentResult {
   EvalReport report;                      // Evaluate() on OUT/results.jsonl
   std::vector<MethodDisplacement> displacement;  // per method, in options.methods order
   std::vector<MethodStageOne> stage_one;         // per method, in options.methods order
+  std::vector<StageBudget> budget;        // the paper methods' stage budget (eval/budget.h)
   std::vector<std::string> plots;         // paths of the figures written
   std::vector<std::string> notes;         // what was skipped and why (gnuplot missing, ...)
   double render_s = 0, run_s = 0, total_s = 0;  // wall-clock, seconds

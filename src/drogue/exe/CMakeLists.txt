@@ -9,6 +9,7 @@ add_executable(drogue
   calib_command.cc
   train_detector_command.cc
   experiment_command.cc
+  diagnose_command.cc
 )
 target_link_libraries(drogue PRIVATE
   drogue_util drogue_camera drogue_sim drogue_dataset drogue_eval drogue_match drogue_pipeline

@@ -25,5 +25,7 @@ void AddTrainDetectorCommand(CLI::App& app);
 void AddRenderCommand(CLI::App& app);
 // `drogue experiment [--out DIR] [--suite paper|hard] [--methods a,b] [--frames-per-group N]`.
 void AddExperimentCommand(CLI::App& app);
+// `drogue diagnose DIR --results FILE.jsonl --scenario NAME [--seed N]`: the stage budget.
+void AddDiagnoseCommand(CLI::App& app);
 
 }  // namespace drogue

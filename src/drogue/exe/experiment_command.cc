@@ -40,6 +40,7 @@ void RunExperimentCommand(const ExperimentArgs& args) {
   } else {
     std::cout << "suite " << args.options.suite << ", seed " << args.options.seed << "\n"
               << FormatTable1(result) << "\n"
+              << FormatStageBudgetTable(result.budget) << "\n"
               << FormatStageOneTable(result) << "\n"
               << FormatDisplacementTable(result);
   }

@@ -31,6 +31,7 @@ int main(int argc, char** argv) {
       drogue::AddRenderCommand,
       drogue::AddTrainDetectorCommand,
       drogue::AddExperimentCommand,
+      drogue::AddDiagnoseCommand,
   };
   for (auto add : commands) add(app);
   try {

@@ -1,5 +1,6 @@
 # sim uses only the GroundTruthRow struct of dataset/groundtruth.h (header only, no link).
 drogue_add_module(sim SRCS drogue_model.cc probe.cc sensor.cc renderer.cc scenario.cc
+  stage_truth.cc
   DEPS drogue_camera drogue_util ${OpenCV_LIBS})
 target_compile_definitions(drogue_sim PRIVATE
   DROGUE_OPENCV_SAMPLES_DIR="${DROGUE_OPENCV_SAMPLES_DIR}")
@@ -8,3 +9,4 @@ drogue_add_test(sim probe SRCS probe_test.cc DEPS drogue_sim)
 drogue_add_test(sim sensor SRCS sensor_test.cc DEPS drogue_sim)
 drogue_add_test(sim renderer SRCS renderer_test.cc DEPS drogue_sim)
 drogue_add_test(sim scenario SRCS scenario_test.cc DEPS drogue_sim drogue_dataset)
+drogue_add_test(sim stage_truth SRCS stage_truth_test.cc DEPS drogue_sim)

@@ -59,6 +59,13 @@ double SurfaceTexture(const DrogueModel& model, const cv::Vec3d& p) {
   return value;
 }
 
+
+cv::Vec3d FaceTowards(const cv::Vec3d& normal, const cv::Vec3d& direction) {
+  return normal.dot(direction) > 0 ? -normal : normal;
+}
+
+}  // namespace
+
 bool OnStrut(const DrogueModel& model, const cv::Vec3d& p) {
   if (model.num_struts == 0) return false;
   // Struts sit half a spacing off the x and y axes, so the midline profiles of paper
@@ -68,12 +75,6 @@ bool OnStrut(const DrogueModel& model, const cv::Vec3d& p) {
   const double delta = angle - spacing * std::round(angle / spacing);
   return std::hypot(p[0], p[1]) * std::abs(std::sin(delta)) < model.strut_width_mm / 2;
 }
-
-cv::Vec3d FaceTowards(const cv::Vec3d& normal, const cv::Vec3d& direction) {
-  return normal.dot(direction) > 0 ? -normal : normal;
-}
-
-}  // namespace
 
 void DrogueModel::Check() const {
   CheckInput(rim_diameter_mm > 0, "drogue model: rim_diameter_mm must be positive");

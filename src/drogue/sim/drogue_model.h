@@ -93,6 +93,9 @@ struct DrogueHit {
 DrogueHit IntersectDrogue(const DrogueModel& model, const cv::Vec3d& origin_in_drogue_mm,
                           const cv::Vec3d& direction_in_drogue);
 
+// Whether the drogue-frame point (on the funnel or the rim annulus) lies on a dark strut.
+bool OnStrut(const DrogueModel& model, const cv::Vec3d& point_in_drogue_mm);
+
 // The albedo of `surface` at `point_in_drogue_mm` (bands, struts, hole, texture), [0,1].
 double DrogueAlbedo(const DrogueModel& model, DrogueSurface surface,
                     const cv::Vec3d& point_in_drogue_mm);

@@ -1,0 +1,292 @@
+#include "drogue/eval/budget.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <set>
+
+#include "drogue/center/paper_center.h"
+#include "drogue/pipeline/locator.h"
+
+namespace drogue {
+namespace {
+
+struct RmsSum {
+  double sum_sq = 0;
+  int count = 0;
+  void Add(double error) {
+    sum_sq += error * error;
+    ++count;
+  }
+  std::optional<double> Rms() const {
+    if (count == 0) return std::nullopt;
+    return std::sqrt(sum_sq / count);
+  }
+};
+
+struct MeanSum {
+  double sum = 0;
+  int count = 0;
+  std::optional<double> Mean() const {
+    if (count == 0) return std::nullopt;
+    return sum / count;
+  }
+};
+
+// The only reader of the paper methods' per-midline diagnostics in CenterResult.
+const MidlineFit& Midline(const CenterResult& center, MidlineAxis axis) {
+  return axis == MidlineAxis::kHorizontal ? center.horizontal : center.vertical;
+}
+
+PaperCenterOptions::Weighting WeightingOf(const std::string& method) {
+  if (method == "paper-mirrored") return PaperCenterOptions::Weighting::kMirrored;
+  if (method == "paper-midpoint") return PaperCenterOptions::Weighting::kMidpoint;
+  return PaperCenterOptions::Weighting::kPrinted;
+}
+
+bool IsPaperFamily(const std::string& method) {
+  return method == "paper-eq2" || method == "paper" || method == "paper-mirrored" ||
+         method == "paper-midpoint";
+}
+
+RingEdges ToRingEdges(const std::array<double, 4>& e) { return {e[0], e[1], e[2], e[3]}; }
+
+// Adds the errors of `found` (px along the line) against `truth`: outer X1, X4, inner X2, X3.
+void AddEdgeErrors(const RingEdges& found, const std::array<double, 4>& truth, RmsSum& outer,
+                   RmsSum& inner) {
+  outer.Add(found.e1 - truth[0]);
+  inner.Add(found.e2 - truth[1]);
+  inner.Add(found.e3 - truth[2]);
+  outer.Add(found.e4 - truth[3]);
+}
+
+// Share of the true ring-cone cells of the depth map's middle row (column) whose band
+// across the midline holds a point; nullopt without the truth on that line.
+std::optional<double> WallCoverage(const DepthMapResult& depth, const Rectification& rect,
+                                   const DrogueModel& model, const DroguePose& pose,
+                                   MidlineAxis axis, int band_cells) {
+  const bool horizontal = axis == MidlineAxis::kHorizontal;
+  const cv::Mat& map = depth.depth_mm;
+  const int g = depth.grid_factor;
+  const int middle = horizontal ? map.rows / 2 : map.cols / 2;
+  const int length = horizontal ? map.cols : map.rows;
+  const cv::Point2d origin(depth.origin_px);
+  const double cell_center = (g - 1) / 2.0;
+  const double line = (horizontal ? origin.y : origin.x) + middle * g + cell_center;
+  const auto truth = TrueRingEdgesPx(rect, model, pose, axis, line);
+  if (!truth) return std::nullopt;
+  int wall = 0, covered = 0;
+  for (int i = 0; i < length; ++i) {
+    const double along = (horizontal ? origin.x : origin.y) + i * g + cell_center;
+    const bool on_wall = (along >= (*truth)[0] && along <= (*truth)[1]) ||
+                         (along >= (*truth)[2] && along <= (*truth)[3]);
+    if (!on_wall) continue;
+    ++wall;
+    for (int k = std::max(0, middle - band_cells);
+         k <= std::min((horizontal ? map.rows : map.cols) - 1, middle + band_cells); ++k) {
+      if ((horizontal ? map.at<double>(k, i) : map.at<double>(i, k)) != 0) {
+        ++covered;
+        break;
+      }
+    }
+  }
+  if (wall == 0) return std::nullopt;
+  return static_cast<double>(covered) / wall;
+}
+
+std::string Cell(const std::optional<double>& value, const char* format = "%.2f") {
+  if (!value) return "-";
+  char text[32];
+  std::snprintf(text, sizeof text, format, *value);
+  return text;
+}
+
+std::string Pair(const AxisRms& rms, const char* format = "%.2f") {
+  return Cell(rms.horizontal_px, format) + " / " + Cell(rms.vertical_px, format);
+}
+
+}  // namespace
+
+std::vector<StageBudget> ComputeStageBudget(const Scenario& scenario, const Dataset& dataset,
+                                            const std::vector<FrameResult>& results,
+                                            const std::vector<std::string>& methods) {
+  std::map<int, GroundTruthRow> truth_by_frame;
+  for (const GroundTruthRow& row : dataset.ground_truth()) truth_by_frame[row.frame] = row;
+  std::vector<StageBudget> budget;
+  for (const std::string& method : methods) {
+    if (!IsPaperFamily(method)) continue;
+    LocateOptions locate;
+    locate.method = method;
+    locate.compensate = false;
+    const Locator locator(locate, dataset.rig());
+    const Rectification& rect = locator.rectification();
+    const PaperCenterOptions::Weighting weighting = WeightingOf(method);
+    const int band_cells = locate.center.paper.band_cells;
+    const bool stage3 = method != "paper-eq2";
+    StageBudget b;
+    b.method = method;
+    std::vector<int> label_counts(kNumSurfaceLabels, 0);
+    int points = 0, inliers = 0;
+    MeanSum coverage[2];
+    RmsSum s2_outer[2], s2_inner[2], s3_outer[2], s3_inner[2], eq2_true[2], found[2];
+    std::set<int> seen;
+    for (const FrameResult& r : results) {
+      if (r.method != method || !r.box_px || !seen.insert(r.frame).second) continue;
+      const auto truth = truth_by_frame.find(r.frame);
+      if (truth == truth_by_frame.end() || r.frame >= static_cast<int>(scenario.frames.size())) {
+        continue;
+      }
+      const Dataset::Frame frame = dataset.Load(r.frame);
+      if (!frame.error.empty()) continue;
+      const DroguePose& pose = scenario.frames[r.frame].pose;
+      const DrogueModel& model = scenario.model;
+      const LocateResult located = locator.Locate(frame.left, frame.right, *r.box_px);
+      ++b.frames;
+      const DepthMapResult& depth = located.depth;
+      b.matches_per_frame += depth.num_matches;
+      for (const StereoPoint& p : depth.points) {
+        const PixelTruth t = TruthAtRectifiedLeftPx(rect, model, pose, p.left_rectified_px);
+        ++label_counts[static_cast<int>(t.label)];
+        ++points;
+        inliers += t.label != SurfaceLabel::kBackground &&
+                   std::abs(p.disparity_px - t.disparity_px) <= kInlierDisparityPx;
+      }
+      // The formula's own error: eq. 2 on the true edges through the true center.
+      const cv::Point2d center_true = TrueCenterRectifiedPx(rect, model, pose);
+      const auto true_h =
+          TrueRingEdgesPx(rect, model, pose, MidlineAxis::kHorizontal, center_true.y);
+      const auto true_v =
+          TrueRingEdgesPx(rect, model, pose, MidlineAxis::kVertical, center_true.x);
+      if (true_h && true_v) {
+        const cv::Point2d eq2_rect(WeightedCenter(weighting, ToRingEdges(*true_h), 0, 1),
+                                   WeightedCenter(weighting, ToRingEdges(*true_v), 0, 1));
+        const cv::Point2d error =
+            RectifiedToRaw(dataset.rig(), rect, Camera::kLeft, {eq2_rect})[0] -
+            truth->second.center_px;
+        eq2_true[0].Add(error.x);
+        eq2_true[1].Add(error.y);
+      }
+      if (located.success) {
+        const cv::Point2d error = located.center.center_px - truth->second.center_px;
+        found[0].Add(error.x);
+        found[1].Add(error.y);
+      } else {
+        ++b.lost;
+      }
+      if (!depth.success) continue;
+      const cv::Point2d origin(depth.origin_px);
+      const double g = depth.grid_factor;
+      const double cell_center = (g - 1) / 2.0;
+      // Stage 2: edges on the depth map's middle row and column; its center gives stage 3's.
+      bool stage2_ok = true;
+      cv::Point2d stage2_center;
+      for (int a = 0; a < 2; ++a) {
+        const MidlineAxis axis = a == 0 ? MidlineAxis::kHorizontal : MidlineAxis::kVertical;
+        if (const auto c = WallCoverage(depth, rect, model, pose, axis, band_cells)) {
+          coverage[a].sum += *c;
+          ++coverage[a].count;
+        }
+        const MidlineFit& line = Midline(located.center, axis);
+        if (!line.fit.success) {
+          stage2_ok = false;
+          continue;
+        }
+        const double o = a == 0 ? origin.x : origin.y;
+        (a == 0 ? stage2_center.x : stage2_center.y) =
+            WeightedCenter(weighting, line.edges_cells, o, g);
+        const int middle = a == 0 ? depth.depth_mm.rows / 2 : depth.depth_mm.cols / 2;
+        const auto t = TrueRingEdgesPx(rect, model, pose, axis,
+                                       (a == 0 ? origin.y : origin.x) + middle * g + cell_center);
+        if (!t) continue;
+        const RingEdges& e = line.edges_cells;
+        AddEdgeErrors({o + e.e1 * g, o + e.e2 * g, o + e.e3 * g, o + e.e4 * g}, *t, s2_outer[a],
+                      s2_inner[a]);
+      }
+      if (stage2_ok) ++b.stage2_frames;
+      if (!stage3 || !stage2_ok || !located.success) continue;
+      ++b.stage3_frames;
+      for (int a = 0; a < 2; ++a) {
+        const MidlineAxis axis = a == 0 ? MidlineAxis::kHorizontal : MidlineAxis::kVertical;
+        const auto t = TrueRingEdgesPx(rect, model, pose, axis,
+                                       a == 0 ? stage2_center.y : stage2_center.x);
+        if (!t) continue;
+        const double o = a == 0 ? origin.x : origin.y;
+        const RingEdges& e = Midline(located.center, axis).edges_px;
+        AddEdgeErrors({o + e.e1, o + e.e2, o + e.e3, o + e.e4}, *t, s3_outer[a], s3_inner[a]);
+      }
+    }
+    if (b.frames > 0) {
+      b.matches_per_frame /= b.frames;
+      b.points_per_frame = static_cast<double>(points) / b.frames;
+    }
+    if (points > 0) {
+      b.inlier_rate = static_cast<double>(inliers) / points;
+      for (int l = 0; l < kNumSurfaceLabels; ++l) {
+        b.label_share[l] = static_cast<double>(label_counts[l]) / points;
+      }
+    }
+    b.wall_coverage = {coverage[0].Mean(), coverage[1].Mean()};
+    b.stage2_outer = {s2_outer[0].Rms(), s2_outer[1].Rms()};
+    b.stage2_inner = {s2_inner[0].Rms(), s2_inner[1].Rms()};
+    b.stage3_outer = {s3_outer[0].Rms(), s3_outer[1].Rms()};
+    b.stage3_inner = {s3_inner[0].Rms(), s3_inner[1].Rms()};
+    b.eq2_true_edges = {eq2_true[0].Rms(), eq2_true[1].Rms()};
+    b.found = {found[0].Rms(), found[1].Rms()};
+    budget.push_back(b);
+  }
+  return budget;
+}
+
+std::string FormatStageBudgetTable(const std::vector<StageBudget>& budget) {
+  if (budget.empty()) return "";
+  std::vector<std::vector<std::string>> matching = {
+      {"method", "frames", "matches", "kept", "inliers"}};
+  for (int l = 0; l < kNumSurfaceLabels; ++l) {
+    matching[0].push_back(SurfaceLabelName(static_cast<SurfaceLabel>(l)));
+  }
+  matching[0].push_back("wall coverage h / v");
+  std::vector<std::vector<std::string>> edges = {
+      {"method", "s2 frames", "s2 outer h / v", "s2 inner h / v", "s3 frames", "s3 outer h / v",
+       "s3 inner h / v", "eq2 true edges u / v", "found u / v", "lost"}};
+  for (const StageBudget& b : budget) {
+    std::vector<std::string> row = {b.method, std::to_string(b.frames),
+                                    Cell(b.matches_per_frame, "%.0f"),
+                                    Cell(b.points_per_frame, "%.0f"),
+                                    Cell(b.inlier_rate ? std::optional<double>(100 * *b.inlier_rate)
+                                                       : std::nullopt,
+                                         "%.0f%%")};
+    for (double share : b.label_share) row.push_back(Cell(100 * share, "%.0f%%"));
+    row.push_back(Pair(b.wall_coverage));
+    matching.push_back(row);
+    edges.push_back({b.method, std::to_string(b.stage2_frames), Pair(b.stage2_outer),
+                     Pair(b.stage2_inner), std::to_string(b.stage3_frames), Pair(b.stage3_outer),
+                     Pair(b.stage3_inner), Pair(b.eq2_true_edges), Pair(b.found),
+                     std::to_string(b.lost)});
+  }
+  auto format = [](const std::vector<std::vector<std::string>>& rows) {
+    std::vector<std::size_t> widths(rows[0].size(), 0);
+    for (const auto& row : rows) {
+      for (std::size_t c = 0; c < row.size(); ++c) widths[c] = std::max(widths[c], row[c].size());
+    }
+    std::string text;
+    for (const auto& row : rows) {
+      for (std::size_t c = 0; c < row.size(); ++c) {
+        const std::string pad(widths[c] - row[c].size(), ' ');
+        text += c == 0 ? row[c] + pad : "  " + pad + row[c];
+      }
+      text += "\n";
+    }
+    return text;
+  };
+  return "Stage budget, matching and depth map (matches and kept points per frame; inliers: "
+         "disparity within 0.5 px of the truth; share of kept points per surface; wall "
+         "coverage of the midline bands)\n" +
+         format(matching) +
+         "Stage budget, ring edges and eq. 2 (RMS px: edges against the truth on the same "
+         "line, s2 = stage 2, s3 = stage 3; eq. 2 on the true edges through the true center; "
+         "the center found)\n" +
+         format(edges);
+}
+
+}  // namespace drogue
