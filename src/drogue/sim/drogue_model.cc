@@ -95,6 +95,8 @@ void DrogueModel::Check() const {
   CheckInput(texture_contrast >= 0 && texture_contrast < 1,
              "drogue model: texture_contrast must be in [0, 1)");
   CheckInput(texture_cell_mm > 0, "drogue model: texture_cell_mm must be positive");
+  CheckInput(wall_texture_albedo >= 0 && wall_texture_albedo <= 0.5,
+             "drogue model: wall_texture_albedo must be in [0, 0.5]");
 }
 
 cv::Point3d CouplingCenterInLeftMm(const DrogueModel& model, const DroguePose& pose) {
@@ -211,6 +213,7 @@ double DrogueAlbedo(const DrogueModel& model, DrogueSurface surface, const cv::V
       const int band = std::min(static_cast<int>(p[2] / model.depth_mm * model.num_bands),
                                 model.num_bands - 1);
       albedo = (band % 2 == 1 || OnStrut(model, p)) ? model.dark_albedo : model.light_albedo;
+      albedo += model.wall_texture_albedo * (2 * SurfaceTexture(model, p) - 1);
       break;
     }
   }

@@ -41,9 +41,16 @@ struct DrogueModel {
   double texture_contrast = 0.35;     // relative amplitude of the fine texture (0 = none)
   double texture_cell_mm = 5;         // cell of the value-noise texture (2 octaves), mm
   std::uint64_t texture_seed = 1;     // seed of the texture
+  // Additive texture on the funnel wall, albedo units: the same value noise added as
+  // +-wall_texture_albedo to the bands' albedo, so that the dark bands carry as much texture
+  // as the light ones (the multiplicative texture above scales with the albedo and leaves
+  // the dark bands nearly plain). 0 = none (the default drogue); the `paper-like` scenario's
+  // drogue (scenario.h) has it, a funnel matchable across its whole width like the paper's.
+  double wall_texture_albedo = 0;
 
   // Throws InputError naming the field: non-positive sizes, throat >= rim, hole > throat,
-  // negative counts, albedos outside [0,1], contrast outside [0,1).
+  // negative counts, albedos outside [0,1], contrast outside [0,1), wall_texture_albedo
+  // outside [0, 0.5].
   void Check() const;
 
   double RimRadiusMm() const { return rim_diameter_mm / 2; }

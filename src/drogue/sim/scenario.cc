@@ -44,6 +44,7 @@ class Builder {
                              double pitch_deg = 0, double roll_deg = 0) {
     return Push(Pose(dx, dy, distance_mm, yaw_deg, pitch_deg, roll_deg));
   }
+  DrogueModel& model() { return s_->model; }
   ScenarioFrame& AddNegative() {
     ScenarioFrame frame = defaults_;
     frame.drogue_visible = false;
@@ -160,6 +161,12 @@ const std::map<std::string, std::function<void(Builder&, std::mt19937_64&)>>& Na
        }},
       {"paper",
        [](Builder& b, std::mt19937_64&) {
+         MakePaperSweeps(b, true, {1850, 1920, 1990, 2060, 2130}, {0, -150, 150, -300, 300}, 10);
+         MakePaperSweeps(b, false, {1870, 1940, 2010, 2080, 2150}, {0, -100, 100, -200, 200}, 10);
+       }},
+      {"paper-like",
+       [](Builder& b, std::mt19937_64&) {
+         b.model().wall_texture_albedo = kPaperLikeWallTextureAlbedo;
          MakePaperSweeps(b, true, {1850, 1920, 1990, 2060, 2130}, {0, -150, 150, -300, 300}, 10);
          MakePaperSweeps(b, false, {1870, 1940, 2010, 2080, 2150}, {0, -100, 100, -200, 200}, 10);
        }},
@@ -298,6 +305,7 @@ void ReadModel(const FileReader& r, const cv::FileNode& n, DrogueModel* m) {
   r.Optional(n, "face_albedo", p, &m->face_albedo);
   r.Optional(n, "hole_albedo", p, &m->hole_albedo);
   r.Optional(n, "texture_contrast", p, &m->texture_contrast);
+  r.Optional(n, "wall_texture_albedo", p, &m->wall_texture_albedo);
   r.Optional(n, "texture_cell_mm", p, &m->texture_cell_mm);
   r.Optional(n, "texture_seed", p, &m->texture_seed);
 }

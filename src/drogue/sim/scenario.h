@@ -19,6 +19,10 @@
 // - paper: the 10 groups of section 3.3: 5 horizontal X sweeps (-200..200 mm) and 5 vertical
 //   Y sweeps (-400..400 mm), 10 frames each, each group at its own distance in 1850..2150 mm
 //   and its own cross offset: 100 frames.
+// - paper-like: the paper scenario's frames with the paper-like drogue: the funnel wall
+//   carries an additive texture of +-kPaperLikeWallTextureAlbedo (drogue_model.h,
+//   wall_texture_albedo), matchable in its dark bands too, as the paper's "black and white
+//   phase" cone that gives its matcher ~1000 matches (section 3.2).
 // - offsets: X = 0, +-200, +-400 (Y = 0) and Y = +-200, +-400 (X = 0) at 2000 mm: 9 frames,
 //   for the investigation of paper eq. 2 against the offset.
 // - hard: 40 random frames: yaw/pitch up to +-15 deg, any roll, distance 1500..4000 mm,
@@ -86,6 +90,8 @@
 #include "drogue/sim/sensor.h"
 
 namespace drogue {
+
+inline constexpr double kPaperLikeWallTextureAlbedo = 0.12;  // albedo units
 
 struct ScenarioFrame {
   DroguePose pose;
