@@ -146,6 +146,7 @@ void Measure(const ExperimentOptions& options, const Scenario& scenario, const D
   result.report = Evaluate(dataset.ground_truth(), results, read_report);
   result.displacement = ErrorByDisplacement(dataset.ground_truth(), results, options.methods,
                                             RigAxisMm(dataset.rig()));
+  result.budget = ComputeStageBudget(scenario, dataset, results, options.methods);
   for (std::size_t m = 0; m < options.methods.size(); ++m) {
     const auto [covered, roi_frames] = RoiCoverage(scenario, results, options.methods[m]);
     result.stage_one.push_back(

@@ -75,6 +75,7 @@ void ReadModel(const FileReader& r, const cv::FileNode& n, DrogueModel* m) {
   r.Optional(n, "face_albedo", p, &m->face_albedo);
   r.Optional(n, "hole_albedo", p, &m->hole_albedo);
   r.Optional(n, "texture_contrast", p, &m->texture_contrast);
+  r.Optional(n, "wall_texture_albedo", p, &m->wall_texture_albedo);
   r.Optional(n, "texture_cell_mm", p, &m->texture_cell_mm);
   r.Optional(n, "texture_seed", p, &m->texture_seed);
 }

@@ -28,6 +28,7 @@ fs::path TempDir(const std::string& name) {
 TEST(MakeNamedScenario, EveryNamedScenarioButEnterLeaveKeepsTheDrogueInsideBothImages) {
   const std::map<std::string, std::size_t> sizes = {
       {"smoke", 2},    {"paper", 100},   {"paper-horizontal", 33}, {"paper-vertical", 33},
+      {"paper-like", 100},
       {"offsets", 9},  {"hard", 40},     {"sequence", 30},         {"negatives", 20},
       {"enter-leave", 74}, {"fast", 40}, {"scale", 40},            {"attitude", 40},
       {"occlusion", 30}};
