@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "drogue/match/row_zncc.h"
 #include "drogue/util/error.h"
 
 namespace drogue {
@@ -122,16 +123,10 @@ RectifiedFilterResult FilterRectifiedMatches(const RectifiedFilterOptions& optio
     SampleGrid(left, m.point1_px, left_patch);
     if (!NormalisePatch(left_patch)) continue;
     SampleGrid(right, center2, strip);
-    int best = 0;
-    for (int k = -s; k <= s; ++k) {
-      zncc[k + s] = Zncc(left_patch, strip, s - k);
-      if (zncc[k + s] > zncc[best + s]) best = k;
-    }
-    if (std::abs(best) == s || zncc[best + s] < options.min_zncc) continue;
-    const double before = zncc[best + s - 1], peak = zncc[best + s], after = zncc[best + s + 1];
-    const double curvature = before - 2 * peak + after;
-    const double offset = curvature < 0 ? 0.5 * (before - after) / curvature : 0.0;
-    const double refined = d0 + best + offset;
+    for (int k = -s; k <= s; ++k) zncc[k + s] = Zncc(left_patch, strip, s - k);
+    const ZnccPeak peak = FindZnccPeak(zncc);
+    if (!peak.bracketed || peak.zncc < options.min_zncc) continue;
+    const double refined = d0 + (peak.index - s) + peak.offset;
     result.matches.push_back({m.point1_px, {m.point1_px.x - refined, m.point1_px.y}});
     result.disparity_px.push_back(refined);
   }

@@ -6,8 +6,8 @@
 // Then d is refined along the row: a (2r+1)^2 patch around the left point (bilinear, at its
 // sub-pixel position) is compared by zero-mean normalised cross-correlation (ZNCC) with
 // right patches at the same row and integer steps of disparity round(d) + k,
-// |k| <= search_radius; a parabola through the best ZNCC and its two neighbours gives the
-// sub-pixel disparity. The refined match is (x1, y1) <-> (x1 - d, y1). A match is dropped
+// |k| <= search_radius; the parabola through the best ZNCC and its two neighbours gives the
+// sub-pixel disparity (FindZnccPeak, row_zncc.h). The refined match is (x1, y1) <-> (x1 - d, y1). A match is dropped
 // when its best ZNCC is below min_zncc, the best step is at the end of the search range (no
 // bracketed peak), or a patch leaves an image.
 #pragma once
