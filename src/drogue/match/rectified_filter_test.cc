@@ -61,6 +61,34 @@ TEST(FilterRectifiedMatches, RecoversASubPixelConstantDisparity) {
   }
 }
 
+// Each match's search starts fresh: a match whose best step lies below its initial disparity
+// and scores lower than the previous match's best is still found.
+TEST(FilterRectifiedMatches, FindsABestStepBelowTheStartAfterABetterScoringMatch) {
+  constexpr double kDisparityPx = 10;
+  constexpr double kTolerancePx = 0.5;  // a wrong integer step is off by >= 1.5 px
+  const cv::Mat left = RandomTexture({320, 240}, 23);
+  cv::Mat right = ShiftLeftByDisparity(left, kDisparityPx);
+  // Noise around the second match's right patch only: its best ZNCC is well below 1.
+  cv::Mat noise(21, 31, CV_16S), patch;
+  cv::RNG(7).fill(noise, cv::RNG::NORMAL, 0, 6.0);
+  cv::Mat region = right(cv::Rect(185, 110, 31, 21));
+  region.convertTo(patch, CV_16S);
+  patch += noise;
+  patch.convertTo(region, CV_8U);
+  const std::vector<PointMatch> matches = {
+      {{100, 60}, {100 - kDisparityPx, 60}},       // exact: ZNCC ~1 at the start
+      {{210, 120}, {210 - kDisparityPx - 2, 120}},  // starts 2 px too far: best step -2
+  };
+  RectifiedFilterOptions options;
+  options.min_matches = 1;
+  options.min_zncc = 0.3;
+  const RectifiedFilterResult result = FilterRectifiedMatches(options, left, right, matches);
+  ASSERT_TRUE(result.success) << result.message;
+  ASSERT_EQ(result.disparity_px.size(), 2u);
+  EXPECT_NEAR(result.disparity_px[0], kDisparityPx, kTolerancePx);
+  EXPECT_NEAR(result.disparity_px[1], kDisparityPx, kTolerancePx);
+}
+
 TEST(FilterRectifiedMatches, RecoversTheDisparityFromNoisyImages) {
   constexpr double kDisparityPx = 7.6;
   constexpr double kMedianTolerancePx = 0.15;
