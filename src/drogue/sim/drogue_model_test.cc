@@ -1,5 +1,6 @@
 #include "drogue/sim/drogue_model.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <gtest/gtest.h>
@@ -130,6 +131,25 @@ TEST(DrogueModel, CheckRejectsImpossibleGeometry) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("light_albedo"), std::string::npos);
   }
+}
+
+TEST(DrogueAlbedo, WallTextureVariesTheDarkBandsWithinItsAmplitude) {
+  DrogueModel model = PlainModel();
+  model.wall_texture_albedo = 0.12;
+  // The dark band next to the throat (band 3 of 4); the struts crossing it are dark too.
+  const double z = 0.9 * model.depth_mm;
+  const double r = model.RimRadiusMm() - (model.RimRadiusMm() - model.ThroatRadiusMm()) * 0.9;
+  double low = 1, high = 0;
+  for (int i = 0; i < 40; ++i) {
+    const double angle = 0.01 * i;  // rad
+    const double a = DrogueAlbedo(model, DrogueSurface::kFunnel,
+                                  {r * std::cos(angle), r * std::sin(angle), z});
+    low = std::min(low, a);
+    high = std::max(high, a);
+  }
+  EXPECT_GE(low, model.dark_albedo - model.wall_texture_albedo - kTightMm);
+  EXPECT_LE(high, model.dark_albedo + model.wall_texture_albedo + kTightMm);
+  EXPECT_GT(high - low, 0.2 * model.wall_texture_albedo);  // it is textured, not plain
 }
 
 }  // namespace

@@ -30,12 +30,24 @@ fs::path WriteFile(const fs::path& path, const std::string& text) {
   return path;
 }
 
+TEST(MakeNamedScenario, PaperLikeIsThePaperSuiteWithATexturedWall) {
+  const Scenario paper = MakeNamedScenario("paper");
+  const Scenario paper_like = MakeNamedScenario("paper-like");
+  EXPECT_EQ(paper.model.wall_texture_albedo, 0);
+  EXPECT_EQ(paper_like.model.wall_texture_albedo, kPaperLikeWallTextureAlbedo);
+  ASSERT_EQ(paper_like.frames.size(), paper.frames.size());
+  for (std::size_t i = 0; i < paper.frames.size(); ++i) {
+    EXPECT_EQ(cv::Vec3d(paper_like.frames[i].pose.rim_center_in_left_mm),
+              cv::Vec3d(paper.frames[i].pose.rim_center_in_left_mm));
+  }
+}
+
 TEST(MakeNamedScenario, EveryNamedScenarioButEnterLeaveKeepsTheDrogueInsideBothImages) {
   const std::map<std::string, std::size_t> sizes = {
       {"smoke", 2},    {"paper", 100},   {"paper-horizontal", 33}, {"paper-vertical", 33},
       {"offsets", 9},  {"hard", 40},     {"sequence", 30},         {"negatives", 20},
       {"enter-leave", 74}, {"fast", 40}, {"scale", 40},            {"attitude", 40},
-      {"occlusion", 30}};
+      {"occlusion", 30}, {"paper-like", 100}};
   ASSERT_EQ(NamedScenarioNames().size(), sizes.size());
   for (const std::string& name : NamedScenarioNames()) {
     const Scenario s = MakeNamedScenario(name, 3);
