@@ -1,25 +1,39 @@
 // The paper's center estimator: stage 2 (section 2.2) and stage 3 (section 2.3).
 //
+// Segmentation (section 2.1: "the depth values of the useless regions other than the ring
+// cone are all set to zero. A suitable threshold t divides it out"), on the points' depths:
+// the drogue's front (its rim plane) is the depth_quantile of the points' depths, its back
+// (the coupling face) drogue_depth_mm behind it (the paper's prior of its cone, Z = 12 cm);
+// the ring cone's points are those more than t = ring_depth_margin * drogue_depth_mm behind
+// the front and before the back. Points in front are the front layer, behind the back layer.
+// A target whose points span less than min_ring_depth_span_mm in depth (flat) has no layers:
+// every point is on the ring. (The gray-level mask of depth/segmentation.h runs before.)
+//
 // Stage 2. Along the horizontal and the vertical midline of the ROI's depth map, the
-// profile is the depth map averaged over (2 * band_cells + 1)^2 cells around each
-// position, zeros included: an occupancy-weighted depth (the paper fits the raw midline,
-// but a map of ~1000 matches over ~150x150 cells is mostly empty, and a least-squares
-// Gaussian then locks onto single cells). The profile crosses the ring cone twice and has
-// two bumps. A double Gaussian is fitted to it
-// (double_gaussian.h), the ring edges X1..X4 (Y1..Y4) are read off at mean -/+ k sigma
-// (ring_edges.h), and eq. 2 gives the center (paper_eq2.h), in rectified left pixels; it is
-// mapped back to raw left pixels exactly.
+// profile is the ring cone's points' depth map averaged over (2 * band_cells + 1)^2 cells
+// around each position, zeros included: an occupancy-weighted depth (the paper fits the raw
+// midline, but a map of ~1000 matches over ~150x150 cells is mostly empty, and a
+// least-squares Gaussian then locks onto single cells). The profile crosses the ring cone
+// twice and has two bumps. A double Gaussian is fitted to it (double_gaussian.h), the ring
+// edges X1..X4 (Y1..Y4) are read off at mean -/+ k sigma (ring_edges.h), and eq. 2 gives the
+// center (paper_eq2.h), in rectified left pixels; it is mapped back to raw left pixels
+// exactly. A stage-2 fit that fails loses the frame for paper-eq2 only.
 //
 // Stage 3. Where the paper is vague, we chose (and say so here):
-// - "neighborhood X_range = 3, Y_range = 9": the horizontal midline gathers the matched
-//   points within +-X_range px of it, the vertical one those within +-Y_range px, at full
-//   resolution (no depth-map cells), through the stage-2 center rather than the ROI's middle;
+// - "neighborhood X_range = 3, Y_range = 9": the horizontal midline of the ROI gathers the
+//   matched points within +-x_range_cells depth-map cells (the paper's map is at half
+//   resolution) of it, the vertical one those within +-y_range_cells, at full resolution;
 // - "select the matching point closest to the outer side of the inner and outer ring
-//   edges": each side's outermost and innermost gathered point gives its two edges
-//   (RingEdgesFromSamples, split between the two fitted peaks);
-// - the gradient constraint: each such edge moves to the nearest sub-pixel gradient edge
-//   of the rectified left ROI image along the midline (subpixel_edges.h) within
-//   edge_search_px; an edge with no image edge near it keeps the point's position;
+//   edges": the layers' points nearest the ring bound each edge: the outer edge lies between
+//   the ring cone's outermost point and the front layer's innermost, the inner edge between
+//   the coupling face's outermost point (the face's reach is taken over the +-y_range_cells
+//   band, where the face's image is widest, and its middle is the middle of the ring) and
+//   the ring cone's innermost point; without ring points, the span between the layers;
+// - the gradient constraint: each edge is the sub-pixel gradient edge of the rectified left
+//   ROI image along the midline (subpixel_edges.h) in its span nearest the neighbouring
+//   layer's point, among those at least half as strong as the strongest within
+//   2 * edge_search_px of that point (texture is weaker than the ring's edges); a span
+//   without an image edge gives its middle;
 // - eq. 2 is then solved on these sub-pixel edges with grid factor 1 (px), its -1/+1/+2
 //   terms kept as printed.
 //
@@ -46,14 +60,21 @@ struct PaperCenterOptions {
   enum class Weighting { kPrinted, kMirrored, kMidpoint };
   Weighting weighting = Weighting::kPrinted;  // which form of eq. 2
   bool stage3 = true;                // refine with stage 3 (false: the stage-2 result)
-  int band_cells = 3;                // stage 2: half-width of the averaging box, cells
+  int band_cells = 10;               // stage 2: half-width of the averaging box, cells
   // Stage 2: edges at mean -/+ this * sigma: the least-squares Gaussian of a flat band
   // (ring_edges.h), since FitDoubleGaussian is a least-squares fit.
   double edge_sigmas = kLeastSquaresBandHalfWidthSigmas;
   DoubleGaussianFitOptions fit;      // stage 2 fit
-  int x_range_px = 3;                // stage 3: half-width of the horizontal midline band, px
-  int y_range_px = 9;                // stage 3: half-width of the vertical midline band, px
-  double edge_search_px = 3;         // stage 3: farthest move of an edge onto the gradient, px
+  int x_range_cells = 3;             // stage 3: half-width of the horizontal midline band, cells
+  int y_range_cells = 9;             // stage 3: half-width of the vertical midline band, cells
+  // Segmentation on depth (above).
+  double depth_quantile = 0.05;      // the front's quantile of the points' depths, [0, 0.5)
+  double drogue_depth_mm = 120;      // rim plane to coupling face, mm
+  double ring_depth_margin = 0.1;    // t as a share of drogue_depth_mm, [0, 0.5)
+  double min_ring_depth_span_mm = 20;  // depth span of a layered target, mm
+  // Stage 3: how far beyond the ring cone's outermost point the outer edge is sought without
+  // a front point, and half the reach of the strength comparison, px.
+  double edge_search_px = 3;
   SubpixelEdgeOptions image_edges;   // stage 3: gradient edges along the midlines
   // 3D: left and right centers whose rows differ by more than this give no 3D point, px.
   double max_row_disagreement_px = 3;

@@ -26,9 +26,10 @@ constexpr double kStage3Tolerance3dMm = 1.5;
 // cell (2 px) apart from the left's: a disparity error up to ~1 px, 6 mm (measured 1.62 mm).
 constexpr double kStage2Tolerance3dMm = 8;
 // The left center alone (the 2D figure): after stage 3, the printed eq. 2's -0.5 px plus
-// the edges' error; after stage 2, edges read off Gaussians fitted to the flat-topped bands
+// the edges' error on the ROI's midlines, which need not pass through the ring's center and
+// then cross its edges obliquely; after stage 2, edges read off Gaussians fitted to the flat-topped bands
 // of 2-px cells, a cell off.
-constexpr double kStage3CenterTolerancePx = 0.7;
+constexpr double kStage3CenterTolerancePx = 0.9;
 constexpr double kStage2CenterTolerancePx = 2.5;
 
 struct Scene {

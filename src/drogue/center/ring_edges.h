@@ -3,11 +3,6 @@
 // second side, in the profile's position unit (depth-map cells from the ROI's corner).
 #pragma once
 
-#include <optional>
-#include <vector>
-
-#include <opencv2/core.hpp>
-
 #include "drogue/center/double_gaussian.h"
 
 namespace drogue {
@@ -36,13 +31,5 @@ inline constexpr double kLeastSquaresBandHalfWidthSigmas = 1.3999853;
 
 // Edges from a fitted double Gaussian: e1, e2 = mean1 -/+ k sigma1; e3, e4 = mean2 -/+ k sigma2.
 RingEdges RingEdgesFromFit(const DoubleGaussian& model, double k = kBandHalfWidthSigmas);
-
-// Edges read directly from samples (position x, value y) as the outermost and innermost
-// non-zero samples of each side of `split` (a position between the two sides, e.g. the
-// midpoint of the fitted means): the paper's stage 3 "matching point closest to the outer
-// side of the inner and outer ring edges" (section 2.3). Empty when a side has no non-zero
-// sample.
-std::optional<RingEdges> RingEdgesFromSamples(const std::vector<cv::Point2d>& samples,
-                                              double split);
 
 }  // namespace drogue

@@ -45,23 +45,5 @@ TEST(RingEdgesFromFit, LeastSquaresConstantRecoversFlatBandEdgesFromAFit) {
   EXPECT_NEAR((wide.e2 - wide.e1) / 16, std::sqrt(3.0) / kLeastSquaresBandHalfWidthSigmas, 0.01);
 }
 
-TEST(RingEdgesFromSamples, TakesOutermostAndInnermostNonZeroSamplesOfEachSide) {
-  std::vector<cv::Point2d> samples;
-  for (int x = 0; x < 40; ++x) samples.emplace_back(x, 0.0);
-  for (double x : {5.5, 7.0, 9.25}) samples.emplace_back(x, 3000);
-  for (double x : {30.0, 28.75, 33.5}) samples.emplace_back(x, 2900);
-  const auto edges = RingEdgesFromSamples(samples, 20);
-  ASSERT_TRUE(edges.has_value());
-  EXPECT_EQ(edges->e1, 5.5);
-  EXPECT_EQ(edges->e2, 9.25);
-  EXPECT_EQ(edges->e3, 28.75);
-  EXPECT_EQ(edges->e4, 33.5);
-}
-
-TEST(RingEdgesFromSamples, IsEmptyWhenASideHasNoPoint) {
-  EXPECT_FALSE(RingEdgesFromSamples({}, 0).has_value());
-  EXPECT_FALSE(RingEdgesFromSamples({{3, 100}, {4, 100}, {30, 0}}, 20).has_value());
-}
-
 }  // namespace
 }  // namespace drogue

@@ -178,9 +178,8 @@ std::vector<StageBudget> ComputeStageBudget(const Scenario& scenario, const Data
       const cv::Point2d origin(depth.origin_px);
       const double g = depth.grid_factor;
       const double cell_center = (g - 1) / 2.0;
-      // Stage 2: edges on the depth map's middle row and column; its center gives stage 3's.
+      // Stage 2: edges on the depth map's middle row and column.
       bool stage2_ok = true;
-      cv::Point2d stage2_center;
       for (int a = 0; a < 2; ++a) {
         const MidlineAxis axis = a == 0 ? MidlineAxis::kHorizontal : MidlineAxis::kVertical;
         if (const auto c = WallCoverage(depth, rect, model, pose, axis, band_cells)) {
@@ -193,8 +192,6 @@ std::vector<StageBudget> ComputeStageBudget(const Scenario& scenario, const Data
           continue;
         }
         const double o = a == 0 ? origin.x : origin.y;
-        (a == 0 ? stage2_center.x : stage2_center.y) =
-            WeightedCenter(weighting, line.edges_cells, o, g);
         const int middle = a == 0 ? depth.depth_mm.rows / 2 : depth.depth_mm.cols / 2;
         const auto t = TrueRingEdgesPx(rect, model, pose, axis,
                                        (a == 0 ? origin.y : origin.x) + middle * g + cell_center);
@@ -204,12 +201,15 @@ std::vector<StageBudget> ComputeStageBudget(const Scenario& scenario, const Data
                       s2_inner[a]);
       }
       if (stage2_ok) ++b.stage2_frames;
-      if (!stage3 || !stage2_ok || !located.success) continue;
+      if (!stage3 || !located.success) continue;
       ++b.stage3_frames;
+      const cv::Size window = located.roi.left.size();
+      const cv::Point2d roi_middle =
+          origin + 0.5 * cv::Point2d(window.width - 1, window.height - 1);
       for (int a = 0; a < 2; ++a) {
         const MidlineAxis axis = a == 0 ? MidlineAxis::kHorizontal : MidlineAxis::kVertical;
         const auto t = TrueRingEdgesPx(rect, model, pose, axis,
-                                       a == 0 ? stage2_center.y : stage2_center.x);
+                                       a == 0 ? roi_middle.y : roi_middle.x);
         if (!t) continue;
         const double o = a == 0 ? origin.x : origin.y;
         const RingEdges& e = Midline(located.center, axis).edges_px;

@@ -14,7 +14,7 @@
 //   the midline holds at least one point;
 // - ring edges: RMS of the found X1..X4 (Y1..Y4) against the truth on the same line, outer
 //   (X1, X4) and inner (X2, X3) apart, for stage 2 (the depth map's middle row and column)
-//   and stage 3 (the row and column through the stage-2 center);
+//   and stage 3 (the ROI's middle row and column);
 // - eq. 2: the RMS error of the method's weighting applied to the TRUE edges on the row and
 //   column through the true center (the formula's own error), beside the RMS error of the
 //   center found (the re-run's; what the edges add), and the frames lost in the re-run.
