@@ -3,3 +3,4 @@ drogue_add_module(eval SRCS metrics.cc experiment.cc plot.cc budget.cc
        ${OpenCV_LIBS})
 drogue_add_test(eval metrics SRCS metrics_test.cc DEPS drogue_eval)
 drogue_add_test(eval experiment SRCS experiment_test.cc DEPS drogue_eval)
+drogue_add_test(eval budget SRCS budget_test.cc DEPS drogue_eval)

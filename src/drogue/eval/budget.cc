@@ -7,6 +7,7 @@
 #include <set>
 
 #include "drogue/center/paper_center.h"
+#include "drogue/eval/plot.h"
 #include "drogue/pipeline/locator.h"
 
 namespace drogue {
@@ -287,6 +288,84 @@ std::string FormatStageBudgetTable(const std::vector<StageBudget>& budget) {
          "line, s2 = stage 2, s3 = stage 3; eq. 2 on the true edges through the true center; "
          "the center found)\n" +
          format(edges);
+}
+
+std::vector<std::string> PlotMidlinesAgainstTruth(const Scenario& scenario, const Dataset& dataset,
+                                                  const FrameResult& result,
+                                                  const std::string& dir) {
+  std::vector<std::string> written;
+  if (!IsPaperFamily(result.method) || !result.box_px || !GnuplotAvailable() ||
+      result.frame >= static_cast<int>(scenario.frames.size())) {
+    return written;
+  }
+  const Dataset::Frame frame = dataset.Load(result.frame);
+  if (!frame.error.empty()) return written;
+  LocateOptions locate;
+  locate.method = result.method;
+  locate.compensate = false;
+  const Locator locator(locate, dataset.rig());
+  const LocateResult located = locator.Locate(frame.left, frame.right, *result.box_px);
+  const DepthMapResult& depth = located.depth;
+  if (!depth.success) return written;
+  const Rectification& rect = locator.rectification();
+  const DroguePose& pose = scenario.frames[result.frame].pose;
+  const cv::Point2d origin(depth.origin_px);
+  const double g = depth.grid_factor, cell_center = (g - 1) / 2.0;
+  const cv::Size window = located.roi.left.size();
+  auto num = [](double x) { return std::to_string(x); };
+  for (int a = 0; a < 2; ++a) {
+    const MidlineAxis axis = a == 0 ? MidlineAxis::kHorizontal : MidlineAxis::kVertical;
+    const MidlineFit& line = Midline(located.center, axis);
+    const double o = a == 0 ? origin.x : origin.y;
+    const int middle = a == 0 ? depth.depth_mm.rows / 2 : depth.depth_mm.cols / 2;
+    const double stage2_line = (a == 0 ? origin.y : origin.x) + middle * g + cell_center;
+    const double stage3_line = (a == 0 ? origin.y : origin.x) +
+                               0.5 * ((a == 0 ? window.height : window.width) - 1);
+    std::string data;
+    for (const cv::Point2d& p : line.profile_cells) data += num(o + p.x * g) + " " + num(p.y) + "\n";
+    std::string script = "set title 'frame " + std::to_string(result.frame) + ", " +
+                         result.method + ": " + (a == 0 ? "horizontal" : "vertical") +
+                         " midline'\nset xlabel 'rectified left px along the midline'\n"
+                         "set ylabel 'ring-cone depth, mm (0: no point)'\nset grid\n"
+                         "set samples 1000\n";
+    auto arrows = [&](const std::array<double, 4>& edges, const std::string& style) {
+      for (double e : edges) {
+        script += "set arrow from " + num(e) + ", graph 0 to " + num(e) + ", graph 1 nohead " +
+                  style + "\n";
+      }
+    };
+    std::string plot = "plot '" + std::string("fig4_") + std::to_string(result.frame) + "_" +
+                       result.method + (a == 0 ? "_horizontal" : "_vertical") +
+                       ".dat' using 1:2 with points pt 7 ps 0.6 title 'stage-2 profile'";
+    if (line.fit.success) {
+      const DoubleGaussian& m = line.fit.model;
+      script += "u(x) = (x - (" + num(o) + ")) / " + num(g) + "\nf(x) = " + num(m.offset) +
+                " + " + num(m.amplitude1) + "*exp(-(u(x)-(" + num(m.mean1) + "))**2/(2*" +
+                num(m.sigma1) + "**2)) + " + num(m.amplitude2) + "*exp(-(u(x)-(" +
+                num(m.mean2) + "))**2/(2*" + num(m.sigma2) + "**2))\n";
+      const RingEdges& e = line.edges_cells;
+      arrows({o + e.e1 * g, o + e.e2 * g, o + e.e3 * g, o + e.e4 * g}, "lc rgb 'red' dt 2");
+      plot += ", f(x) with lines lw 2 title 'double Gaussian', NaN with lines lc rgb 'red' dt 2 "
+              "title 'stage-2 edges'";
+    }
+    if (located.success && result.method != "paper-eq2") {
+      const RingEdges& e = line.edges_px;
+      arrows({o + e.e1, o + e.e2, o + e.e3, o + e.e4}, "lc rgb 'blue' lw 2");
+      plot += ", NaN with lines lc rgb 'blue' lw 2 title 'stage-3 edges'";
+    }
+    if (const auto t = TrueRingEdgesPx(rect, scenario.model, pose, axis, stage2_line)) {
+      arrows(*t, "lc rgb 'dark-green' dt 3");
+      plot += ", NaN with lines lc rgb 'dark-green' dt 3 title 'true edges (stage-2 line)'";
+    }
+    if (const auto t = TrueRingEdgesPx(rect, scenario.model, pose, axis, stage3_line)) {
+      arrows(*t, "lc rgb 'dark-green' lw 2");
+      plot += ", NaN with lines lc rgb 'dark-green' lw 2 title 'true edges (stage-3 line)'";
+    }
+    const std::string name = "fig4_" + std::to_string(result.frame) + "_" + result.method +
+                             (a == 0 ? "_horizontal" : "_vertical");
+    if (RunGnuplot(dir, name, data, script + plot + "\n")) written.push_back(dir + "/" + name + ".png");
+  }
+  return written;
 }
 
 }  // namespace drogue

@@ -62,4 +62,13 @@ std::vector<StageBudget> ComputeStageBudget(const Scenario& scenario, const Data
 
 std::string FormatStageBudgetTable(const std::vector<StageBudget>& budget);
 
+// The paper's Fig. 4 against the truth for one result (a paper-family method's frame, run
+// again as above): per midline, the stage-2 profile with its double Gaussian, and the
+// stage-2, stage-3 and true ring edges, in rectified left px along the line (the truth on
+// each stage's own line). Writes DIR/fig4_FRAME_METHOD_horizontal.png and _vertical.png
+// (gnuplot) and returns their paths; none without gnuplot or the frame's truth.
+std::vector<std::string> PlotMidlinesAgainstTruth(const Scenario& scenario, const Dataset& dataset,
+                                                  const FrameResult& result,
+                                                  const std::string& dir);
+
 }  // namespace drogue

@@ -9,9 +9,7 @@
 #include "drogue/util/error.h"
 
 namespace drogue {
-namespace {
 
-// Writes DIR/NAME.dat and DIR/NAME.gp and runs gnuplot on them in DIR.
 bool RunGnuplot(const std::string& dir, const std::string& name, const std::string& data,
                 const std::string& script) {
   if (!GnuplotAvailable()) return false;
@@ -22,8 +20,6 @@ bool RunGnuplot(const std::string& dir, const std::string& name, const std::stri
   const std::string command = "cd '" + dir + "' && gnuplot " + name + ".gp > /dev/null 2>&1";
   return std::system(command.c_str()) == 0;
 }
-
-}  // namespace
 
 bool GnuplotAvailable() {
   static const bool available = std::system("gnuplot --version > /dev/null 2>&1") == 0;

@@ -21,6 +21,11 @@ namespace drogue {
 // Whether `gnuplot` runs (checked once per process).
 bool GnuplotAvailable();
 
+// Writes DIR/NAME.dat and DIR/NAME.gp (`script` after a 900x600 PNG terminal writing
+// NAME.png) and runs gnuplot on them in DIR; false without gnuplot or when it fails.
+bool RunGnuplot(const std::string& dir, const std::string& name, const std::string& data,
+                const std::string& script);
+
 // Radial RMS error (px) against lateral displacement (bin centers, mm), one line per method.
 // Writes DIR/error_vs_displacement.png. Returns false (and writes nothing) without gnuplot.
 bool PlotErrorVsDisplacement(const std::string& dir,

@@ -1,6 +1,7 @@
 // `drogue diagnose DIR --results F --scenario NAME [--seed N]`: the paper methods' stage
 // budget (eval/budget.h) on a rendered dataset.
 #include <algorithm>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -18,6 +19,8 @@ namespace {
 struct DiagnoseArgs {
   std::string dir, results_path, scenario_name, scenario_file;
   std::uint64_t seed = 1;
+  std::string figures_dir;
+  std::vector<int> figure_frames;
 };
 
 void RunDiagnose(const DiagnoseArgs& args) {
@@ -35,6 +38,17 @@ void RunDiagnose(const DiagnoseArgs& args) {
     }
   }
   std::cout << FormatStageBudgetTable(ComputeStageBudget(scenario, dataset, results, methods));
+  if (args.figures_dir.empty()) return;
+  std::filesystem::create_directories(args.figures_dir);
+  for (const FrameResult& r : results) {
+    if (std::find(args.figure_frames.begin(), args.figure_frames.end(), r.frame) ==
+        args.figure_frames.end()) {
+      continue;
+    }
+    for (const std::string& path : PlotMidlinesAgainstTruth(scenario, dataset, r, args.figures_dir)) {
+      std::cerr << "diagnose: " << path << "\n";
+    }
+  }
 }
 
 }  // namespace
@@ -55,6 +69,11 @@ void AddDiagnoseCommand(CLI::App& app) {
   sub->add_option("--scenario", args->scenario_name, "Named scenario the dataset was rendered from");
   sub->add_option("--scenario-file", args->scenario_file, "Scenario file it was rendered from");
   sub->add_option("--seed", args->seed, "Seed of the named scenario")->capture_default_str();
+  sub->add_option("--figures", args->figures_dir,
+                  "Write the paper's Fig. 4 with the true edges (midline profile, double "
+                  "Gaussian, stage-2, stage-3 and true ring edges) into this directory");
+  sub->add_option("--figure-frames", args->figure_frames, "Frames of the figures (with --figures)")
+      ->delimiter(',');
   sub->callback([args] { RunDiagnose(*args); });
 }
 
