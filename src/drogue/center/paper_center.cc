@@ -131,8 +131,9 @@ double EdgeInInterval(const std::vector<SubpixelEdge>& image_edges, double low, 
 // inner edge the image edge between the face's farthest point on this line (b without one)
 // and the innermost ring point (f without one), nearest b (the innermost ring point without
 // a face). nullopt when a side has neither front nor ring points.
-std::optional<RingEdges> Stage3Edges(const std::vector<cv::Point2d>& samples, const RingDepth& ring,
-                                     double split, double back_reach_px,
+std::optional<RingEdges> Stage3Edges(const std::vector<cv::Point2d>& samples,
+                                     const std::vector<cv::Point2d>& wide_samples,
+                                     const RingDepth& ring, double split, double back_reach_px,
                                      const std::vector<SubpixelEdge>& image_edges,
                                      double search_px) {
   constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -143,9 +144,15 @@ std::optional<RingEdges> Stage3Edges(const std::vector<cv::Point2d>& samples, co
          ring_in[2] = {kInf, kInf}, ring_out[2] = {-kInf, -kInf};
   double back_on_line[2] = {-kInf, -kInf};
   for (const cv::Point2d& s : samples) {
+    if (ring.Of(s.y) != Layer::kBack) continue;
+    const int side = s.x < split ? 0 : 1;
+    back_on_line[side] = std::max(back_on_line[side], std::abs(s.x - split));
+  }
+  // The front layer over the wider band: the rim's image is large, so its chord changes
+  // little across the band.
+  for (const cv::Point2d& s : wide_samples) {
     const int side = s.x < split ? 0 : 1;
     const double d = std::abs(s.x - split);
-    if (ring.Of(s.y) == Layer::kBack) back_on_line[side] = std::max(back_on_line[side], d);
     if (ring.Of(s.y) == Layer::kFront && d > back_reach_px) front[side] = std::min(front[side], d);
   }
   for (const cv::Point2d& s : samples) {
@@ -242,8 +249,9 @@ std::optional<cv::Point2d> CenterOfView(const PaperCenterOptions& options, const
     // depth) over the wider band; the face's image reaches farthest on the row (column)
     // through its center, which lies in the band.
     double back_low = std::numeric_limits<double>::infinity(), back_high = -back_low;
-    for (const cv::Point2d& p : DenseMidlineSamples(view.points_px_mm, view.origin_px, axis,
-                                                    roi_middle, grid_factor * options.y_range_cells)) {
+    const std::vector<cv::Point2d> wide = DenseMidlineSamples(
+        view.points_px_mm, view.origin_px, axis, roi_middle, grid_factor * options.y_range_cells);
+    for (const cv::Point2d& p : wide) {
       if (!ring.layered || std::abs(p.y - ring.back_mm) > 0.25 * ring.t_mm) continue;
       back_low = std::min(back_low, p.x);
       back_high = std::max(back_high, p.x);
@@ -265,7 +273,7 @@ std::optional<cv::Point2d> CenterOfView(const PaperCenterOptions& options, const
       split = g * (line.fit.model.mean1 + line.fit.model.mean2) / 2;
     }
     const std::optional<RingEdges> edges =
-        split ? Stage3Edges(dense, ring, *split, back_reach,
+        split ? Stage3Edges(dense, wide, ring, *split, back_reach,
                             FindSubpixelEdges(options.image_edges, profile), options.edge_search_px)
               : std::nullopt;
     if (!edges || !Ordered(*edges)) {

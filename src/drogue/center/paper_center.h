@@ -25,7 +25,9 @@
 //   resolution) of it, the vertical one those within +-y_range_cells, at full resolution;
 // - "select the matching point closest to the outer side of the inner and outer ring
 //   edges": the layers' points nearest the ring bound each edge: the outer edge lies between
-//   the ring cone's outermost point and the front layer's innermost, the inner edge between
+//   the ring cone's outermost point and the front layer's innermost (taken over the
+//   +-y_range_cells band too: the rim's image is large, its chord changes little), the inner
+//   edge between
 //   the coupling face's outermost point (the face's reach is taken over the +-y_range_cells
 //   band, where the face's image is widest, and its middle is the middle of the ring) and
 //   the ring cone's innermost point; without ring points, the span between the layers;
