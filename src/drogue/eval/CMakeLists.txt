@@ -4,3 +4,4 @@ drogue_add_module(eval SRCS metrics.cc experiment.cc experiment_figures.cc groun
 drogue_add_test(eval metrics SRCS metrics_test.cc DEPS drogue_eval)
 drogue_add_test(eval experiment SRCS experiment_test.cc DEPS drogue_eval)
 drogue_add_test(eval groundtruth_box SRCS groundtruth_box_test.cc DEPS drogue_eval)
+drogue_add_test(eval budget SRCS budget_test.cc DEPS drogue_eval)

@@ -14,7 +14,7 @@
 //   the midline holds at least one point;
 // - ring edges: RMS of the found X1..X4 (Y1..Y4) against the truth on the same line, outer
 //   (X1, X4) and inner (X2, X3) apart, for stage 2 (the depth map's middle row and column)
-//   and stage 3 (the row and column through the stage-2 center);
+//   and stage 3 (the ROI's middle row and column);
 // - eq. 2: the RMS error of the method's weighting applied to the TRUE edges on the row and
 //   column through the true center (the formula's own error), beside the RMS error of the
 //   center found (the re-run's; what the edges add), and the frames lost in the re-run.
@@ -61,5 +61,14 @@ std::vector<StageBudget> ComputeStageBudget(const Scenario& scenario, const Data
                                             const std::vector<std::string>& methods);
 
 std::string FormatStageBudgetTable(const std::vector<StageBudget>& budget);
+
+// The paper's Fig. 4 against the truth for one result (a paper-family method's frame, run
+// again as above): per midline, the stage-2 profile with its double Gaussian, and the
+// stage-2, stage-3 and true ring edges, in rectified left px along the line (the truth on
+// each stage's own line). Writes DIR/fig4_FRAME_METHOD_horizontal.png and _vertical.png
+// (gnuplot) and returns their paths; none without gnuplot or the frame's truth.
+std::vector<std::string> PlotMidlinesAgainstTruth(const Scenario& scenario, const Dataset& dataset,
+                                                  const FrameResult& result,
+                                                  const std::string& dir);
 
 }  // namespace drogue
