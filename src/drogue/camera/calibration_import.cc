@@ -13,11 +13,13 @@
 
 #include "drogue/camera/calibration_io.h"
 #include "drogue/util/error.h"
+#include "drogue/util/file.h"
 
 namespace drogue {
 namespace {
 
 std::string ReadText(const std::string& path) {
+  CheckRegularFile(path, "calibration file");
   std::ifstream in(path, std::ios::binary);
   CheckInput(in.good(), path + ": cannot open calibration file");
   std::ostringstream text;

@@ -1,11 +1,11 @@
 #include "drogue/camera/calibration_io.h"
 
 #include <cmath>
-#include <filesystem>
 
 #include <opencv2/core/persistence.hpp>
 
 #include "drogue/util/error.h"
+#include "drogue/util/file.h"
 
 namespace drogue {
 namespace {
@@ -51,8 +51,8 @@ cv::Mat ReadStorageMatrix(const cv::FileStorage& fs, const std::string& path,
 }
 
 cv::FileStorage OpenCalibrationStorage(const std::string& path) {
-  // Checked first: OpenCV would log its own line about a missing file.
-  CheckInput(std::filesystem::is_regular_file(path), path + ": no such calibration file");
+  // Checked first: OpenCV would log its own line about a missing file, and block on a FIFO.
+  CheckRegularFile(path, "calibration file");
   cv::FileStorage fs;
   try {
     fs.open(path, cv::FileStorage::READ);

@@ -13,10 +13,10 @@
 #include <thread>
 
 #include <opencv2/calib3d.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "drogue/util/error.h"
+#include "drogue/util/image_io.h"
 
 namespace drogue {
 namespace {
@@ -104,16 +104,6 @@ std::optional<Corners> FindCorners(const cv::Mat& gray, const ChessboardCalibrat
   return corners;
 }
 
-cv::Mat ReadGray(const std::string& path) {
-  cv::Mat gray;
-  try {
-    gray = cv::imread(path, cv::IMREAD_GRAYSCALE);
-  } catch (const cv::Exception&) {
-  }
-  CheckInput(!gray.empty(), path + ": cannot read image");
-  return gray;
-}
-
 }  // namespace
 
 std::vector<std::string> GlobSorted(const std::string& pattern) {
@@ -162,8 +152,8 @@ ChessboardCalibrationResult CalibrateStereoChessboard(const ChessboardCalibratio
     ChessboardPair pair;
     pair.left_path = left_paths[i];
     pair.right_path = right_paths[i];
-    const cv::Mat left = ReadGray(pair.left_path);
-    const cv::Mat right = ReadGray(pair.right_path);
+    const cv::Mat left = ReadGrayImage(pair.left_path);
+    const cv::Mat right = ReadGrayImage(pair.right_path);
     if (i == 0) {
       image_size = left.size();
       first_path = pair.left_path;

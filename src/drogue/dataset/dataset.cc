@@ -9,7 +9,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "drogue/camera/calibration_io.h"
-#include "drogue/dataset/image_io.h"
+#include "drogue/util/image_io.h"
 #include "drogue/util/error.h"
 
 namespace drogue {

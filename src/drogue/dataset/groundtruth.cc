@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "drogue/util/error.h"
+#include "drogue/util/file.h"
 
 namespace drogue {
 namespace {
@@ -27,6 +28,7 @@ void WriteGroundTruth(const std::vector<GroundTruthRow>& rows, const std::string
 }
 
 std::vector<GroundTruthRow> ReadGroundTruth(const std::string& path) {
+  CheckRegularFile(path, "ground truth file");
   std::ifstream in(path);
   CheckInput(in.good(), path + ": cannot open ground truth");
   std::string line;

@@ -5,7 +5,7 @@
 #include <string>
 
 #include "drogue/camera/calibration_io.h"
-#include "drogue/dataset/image_io.h"
+#include "drogue/util/image_io.h"
 #include "drogue/dataset/dataset.h"
 #include "drogue/dataset/results.h"
 #include "drogue/exe/commands.h"

@@ -7,7 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "drogue/dataset/image_io.h"
+#include "drogue/util/image_io.h"
 #include "drogue/exe/commands.h"
 #include "drogue/match/feature_match.h"
 #include "drogue/match/rectified_filter.h"

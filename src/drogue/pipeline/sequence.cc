@@ -6,6 +6,7 @@
 
 #include "drogue/camera/calibration_io.h"
 #include "drogue/util/error.h"
+#include "drogue/util/file.h"
 #include "drogue/util/statistics.h"
 
 namespace drogue {
@@ -41,6 +42,8 @@ bool DatasetSource::Next(Dataset::Frame& frame) {
 VideoPairSource::VideoPairSource(const StereoRig& rig, const std::string& left_path,
                                  const std::string& right_path)
     : rig_(rig), left_path_(left_path), right_path_(right_path) {
+  CheckRegularFile(left_path, "video file");
+  CheckRegularFile(right_path, "video file");
   CheckInput(left_.open(left_path), left_path + ": cannot open video");
   CheckInput(right_.open(right_path), right_path + ": cannot open video");
   const int left_count = static_cast<int>(left_.get(cv::CAP_PROP_FRAME_COUNT));

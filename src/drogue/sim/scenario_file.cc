@@ -5,6 +5,7 @@
 
 #include "drogue/camera/calibration_io.h"
 #include "drogue/util/error.h"
+#include "drogue/util/file.h"
 
 namespace drogue {
 namespace {
@@ -174,6 +175,7 @@ void ReadSweep(const FileReader& r, const cv::FileNode& sweep, const ScenarioFra
 }  // namespace
 
 Scenario LoadScenarioFile(const std::string& path) {
+  CheckRegularFile(path, "scenario file");
   const FileReader r(path);
   cv::FileStorage fs;
   try {
