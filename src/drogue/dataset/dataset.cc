@@ -51,24 +51,16 @@ std::string FramePath(const std::string& dir, const std::string& side, int id) {
   return (fs::path(dir) / side / name).string();
 }
 
-DatasetWriter::DatasetWriter(const std::string& dir, const StereoRig& rig) : dir_(dir), rig_(rig) {
-  rig_.Check();
+DatasetWriter::DatasetWriter(const std::string& dir, const StereoRig& rig)
+    : output_((rig.Check(), dir), true), dir_(output_.temp_path()), rig_(rig) {
   for (const char* sub : {"left", "right"}) {
-    std::error_code error;
-    fs::create_directories(fs::path(dir) / sub, error);
-    CheckInput(!error && fs::is_directory(fs::path(dir) / sub),
-               (fs::path(dir) / sub).string() + ": cannot create directory");
+    CheckInput(fs::create_directory(fs::path(dir_) / sub),
+               (fs::path(dir_) / sub).string() + ": cannot create directory");
   }
-  WriteStereoRig(rig_, (fs::path(dir) / "calib.yaml").string());
+  WriteStereoRig(rig_, (fs::path(dir_) / "calib.yaml").string());
 }
 
-DatasetWriter::~DatasetWriter() {
-  try {
-    Finish();
-  } catch (const InputError&) {
-    // A destructor must not throw; call Finish() to see the error.
-  }
-}
+DatasetWriter::~DatasetWriter() = default;
 
 void DatasetWriter::Add(int frame, const cv::Mat& left, const cv::Mat& right,
                         const std::optional<GroundTruthRow>& ground_truth) {
@@ -86,6 +78,7 @@ void DatasetWriter::Finish() {
   if (finished_) return;
   finished_ = true;
   if (!rows_.empty()) WriteGroundTruth(rows_, (fs::path(dir_) / "groundtruth.csv").string());
+  output_.Commit();
 }
 
 Dataset Dataset::Open(const std::string& dir) {

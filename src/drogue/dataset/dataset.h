@@ -11,12 +11,15 @@
 
 #include "drogue/camera/stereo_rig.h"
 #include "drogue/dataset/groundtruth.h"
+#include "drogue/util/file.h"
 
 namespace drogue {
 
-// Writes a dataset. Creates DIR, DIR/left, DIR/right and DIR/calib.yaml on construction;
-// groundtruth.csv (only if some frame had ground truth) at Finish, or on destruction.
-// Throws InputError naming the path when something cannot be written.
+// Writes a dataset into a temporary directory beside DIR (util/file.h): left/, right/ and
+// calib.yaml on construction; groundtruth.csv (only if some frame had ground truth) at
+// Finish, which then replaces DIR whole by it (no frame of a previous dataset stays). A
+// writer destroyed without Finish leaves nothing. Throws InputError naming the path when
+// something cannot be written.
 class DatasetWriter {
  public:
   DatasetWriter(const std::string& dir, const StereoRig& rig);
@@ -31,7 +34,8 @@ class DatasetWriter {
   void Finish();
 
  private:
-  std::string dir_;
+  AtomicOutput output_;
+  std::string dir_;  // the temporary directory written
   StereoRig rig_;
   std::vector<GroundTruthRow> rows_;
   bool finished_ = false;

@@ -49,7 +49,8 @@ TEST(Dataset, RoundTripKeepsImagesCalibrationAndGroundTruth) {
     writer.Add(0, Pattern(rig, 1), Pattern(rig, 2), Row(10.125));
     writer.Add(1, Pattern(rig, 3), Pattern(rig, 4), std::nullopt);  // a negative
     writer.Add(2, Pattern(rig, 5), Pattern(rig, 6), Row(30.5));
-  }  // the destructor writes groundtruth.csv
+    writer.Finish();
+  }
   const Dataset dataset = Dataset::Open(dir.string());
   EXPECT_EQ(dataset.rig().image_size, rig.image_size);
   EXPECT_NEAR(cv::norm(dataset.rig().K1 - rig.K1), 0, 1e-9);
@@ -73,6 +74,7 @@ TEST(Dataset, MissingOrWrongSizedFrameIsReportedNotThrown) {
   {
     DatasetWriter writer(dir.string(), rig);
     for (int i = 0; i < 3; ++i) writer.Add(i, Pattern(rig, i), Pattern(rig, i + 10), Row(i));
+    writer.Finish();
   }
   fs::remove(FramePath(dir.string(), "right", 1));
   cv::imwrite(FramePath(dir.string(), "left", 2), cv::Mat(10, 10, CV_8UC1, cv::Scalar(0)));
@@ -111,6 +113,34 @@ TEST(DatasetWriter, ThrowsNamingThePathWhenItCannotWrite) {
     EXPECT_NE(std::string(e.what()).find(file.string()), std::string::npos) << e.what();
   }
   fs::remove(file);
+}
+
+TEST(DatasetWriter, ReplacesAnExistingDatasetWholeOnlyAtFinish) {
+  const fs::path dir = FreshDir("replaced");
+  const StereoRig rig = SmallRig();
+  {
+    DatasetWriter writer(dir.string(), rig);
+    for (int i = 0; i < 3; ++i) writer.Add(i, Pattern(rig, i), Pattern(rig, i + 10), Row(i));
+    writer.Finish();
+  }
+  {
+    DatasetWriter unfinished(dir.string(), rig);
+    unfinished.Add(0, Pattern(rig, 7), Pattern(rig, 8), std::nullopt);
+  }
+  EXPECT_EQ(Dataset::Open(dir.string()).num_frames(), 3);  // untouched without Finish
+  {
+    DatasetWriter writer(dir.string(), rig);
+    writer.Add(0, Pattern(rig, 7), Pattern(rig, 8), std::nullopt);
+    writer.Finish();
+  }
+  const Dataset dataset = Dataset::Open(dir.string());
+  EXPECT_EQ(dataset.frame_ids(), (std::vector<int>{0}));  // no stale frame of the old one
+  EXPECT_TRUE(dataset.ground_truth().empty());
+  EXPECT_EQ(cv::norm(dataset.Load(0).left, Pattern(rig, 7), cv::NORM_INF), 0);
+  for (const auto& entry : fs::directory_iterator(dir.parent_path())) {
+    EXPECT_EQ(entry.path().filename().string().find(dir.filename().string() + ".tmp-"),
+              std::string::npos) << entry.path();
+  }
 }
 
 TEST(DatasetWriter, RejectsAnImageOfTheWrongSize) {

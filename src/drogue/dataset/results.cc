@@ -1,7 +1,6 @@
 #include "drogue/dataset/results.h"
 
 #include <cmath>
-#include <filesystem>
 #include <fstream>
 #include <limits>
 
@@ -158,25 +157,36 @@ FrameResult ParseJsonLine(const std::string& line) {
 }
 
 ResultsWriter::ResultsWriter(const std::string& path_or_dash)
-    : path_(path_or_dash == "-" ? "stdout" : path_or_dash),
-      file_(path_or_dash == "-" ? stdout : std::fopen(path_or_dash.c_str(), "w")) {
+    : path_(path_or_dash == "-" ? "stdout" : path_or_dash), file_(stdout) {
+  if (path_or_dash == "-") return;
+  output_.emplace(path_or_dash, false);
+  file_ = std::fopen(output_->temp_path().c_str(), "w");
   CheckInput(file_ != nullptr, path_ + ": cannot open results file for writing");
 }
 
 ResultsWriter::~ResultsWriter() {
-  if (file_ != stdout) std::fclose(file_);
+  if (file_ != stdout && file_ != nullptr) std::fclose(file_);
+}
+
+void ResultsWriter::Commit() {
+  if (!output_) return;
+  const bool closed = std::fclose(file_) == 0;
+  file_ = nullptr;
+  CheckInput(closed, path_ + ": cannot write results");
+  output_->Commit();
 }
 
 void ResultsWriter::Write(const FrameResult& result) {
+  CheckInput(file_ != nullptr, path_ + ": results already committed");
   const std::string line = ToJsonLine(result) + "\n";
   const bool written = std::fputs(line.c_str(), file_) >= 0 && std::fflush(file_) == 0;
   CheckInput(written, path_ + ": cannot write results");
 }
 
 std::vector<FrameResult> ReadResults(const std::string& path, ReadReport* report) {
+  CheckRegularFile(path, "results file");
   std::ifstream in(path);
-  CheckInput(in.good() && !std::filesystem::is_directory(path),
-             path + ": cannot open results file");
+  CheckInput(in.good(), path + ": cannot open results file");
   std::vector<FrameResult> results;
   std::string line;
   for (int line_number = 1; std::getline(in, line); ++line_number) {

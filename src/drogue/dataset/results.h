@@ -28,6 +28,8 @@
 
 #include <opencv2/core.hpp>
 
+#include "drogue/util/file.h"
+
 namespace drogue {
 
 struct FrameResult {
@@ -55,8 +57,9 @@ std::string ToJsonLine(const FrameResult& result);
 // ignored.
 FrameResult ParseJsonLine(const std::string& line);
 
-// Writes results one line at a time, flushing every line so that nothing already written is
-// lost if the run dies.
+// Writes results one line at a time, flushing every line, to a temporary file beside the path
+// (util/file.h) that Commit() renames onto it: a run that fails leaves no results file, one
+// that dies leaves what it wrote under the temporary name.
 class ResultsWriter {
  public:
   // "-" writes to stdout. Throws InputError naming the path if it cannot be opened.
@@ -67,9 +70,13 @@ class ResultsWriter {
 
   // Throws InputError (see ToJsonLine) for a bad result, or naming the path if writing fails.
   void Write(const FrameResult& result);
+  // Closes the file and renames it onto the path (nothing for stdout). Throws InputError
+  // naming the path if that fails.
+  void Commit();
 
  private:
   std::string path_;
+  std::optional<AtomicOutput> output_;  // none for stdout
   std::FILE* file_;
 };
 

@@ -126,6 +126,7 @@ TEST(ResultsFile, WriterAndReaderRoundTripAndCountMalformedLinesByNumber) {
     lost.frame = 18;
     lost.method = "stage3";
     writer.Write(lost);
+    writer.Commit();
   }
   {
     std::ofstream append(path, std::ios::app);
@@ -157,6 +158,22 @@ TEST(ResultsFile, MissingOrUnwritablePathThrowsNamingIt) {
   }
   EXPECT_THROW(ReadResults(std::filesystem::temp_directory_path().string(), nullptr), InputError);
   EXPECT_THROW(ResultsWriter("/nonexistent_dir_for_drogue/x.jsonl"), InputError);
+}
+
+TEST(ResultsFile, WriterLeavesNoFileUnlessCommitted) {
+  const std::string path = TempPath("uncommitted.jsonl");
+  {
+    ResultsWriter writer(path);
+    writer.Write(FullResult());
+  }
+  EXPECT_FALSE(std::filesystem::exists(path));
+  {
+    ResultsWriter writer(path);
+    writer.Write(FullResult());
+    writer.Commit();
+  }
+  EXPECT_EQ(ReadResults(path, nullptr).size(), 1u);
+  std::filesystem::remove(path);
 }
 
 }  // namespace

@@ -135,6 +135,7 @@ std::vector<SequenceSummary> RunMethods(const ExperimentOptions& options, const 
     }));
     timing.push_back({method, method_timer.ElapsedMs() / 1000, summaries.back().timing});
   }
+  writer.Commit();
   return summaries;
 }
 
@@ -263,17 +264,15 @@ ExperimentResult RunExperiment(const ExperimentOptions& options,
   const Timer total;
   ExperimentResult result;
   const std::string& out = options.out_dir;
-  std::error_code error;
-  std::filesystem::create_directories(out, error);
-  CheckInput(!error, out + ": cannot create the directory: " + error.message());
-
   const Scenario scenario = MakeNamedScenario(options.suite, options.seed);
   result.frame_ids =
       SampleFrames(static_cast<int>(scenario.frames.size()), options.frames_per_group);
   CheckInput(!result.frame_ids.empty(), "experiment: scenario " + options.suite + " has no frames");
+  std::error_code error;
+  std::filesystem::create_directories(out, error);
+  CheckInput(!error, out + ": cannot create the directory: " + error.message());
   result.frames = static_cast<int>(result.frame_ids.size());
   const std::string data_dir = out + "/data";
-  std::filesystem::remove_all(data_dir, error);  // a previous run's frames must not mix in
   Timer stage;
   RenderDataset(scenario, result.frame_ids, data_dir, progress);
   result.render_s = stage.ElapsedMs() / 1000;

@@ -7,13 +7,14 @@
 
 #include <nlohmann/json.hpp>
 #include <opencv2/calib3d.hpp>
-#include <opencv2/imgcodecs.hpp>
 
 #include "drogue/camera/calibration_import.h"
 #include "drogue/camera/calibration_io.h"
 #include "drogue/camera/chessboard_calibration.h"
 #include "drogue/exe/commands.h"
 #include "drogue/util/error.h"
+#include "drogue/util/file.h"
+#include "drogue/util/image_io.h"
 
 namespace drogue {
 namespace {
@@ -38,8 +39,7 @@ StereoRig LoadChecked(const CalibArgs& args) {
     const std::vector<std::string> paths = GlobSorted(args.images_glob);
     CheckInput(!paths.empty(), "--images '" + args.images_glob + "': no file matches");
     for (const std::string& path : paths) {
-      const cv::Mat image = cv::imread(path, cv::IMREAD_UNCHANGED);
-      CheckInput(!image.empty(), path + ": cannot read image");
+      const cv::Mat image = ReadGrayImage(path);
       CheckImageSize(rig, image.size(), path + " (vs " + args.in_path + ")");
     }
   }
@@ -118,7 +118,9 @@ void RunShow(const CalibArgs& args) {
 
 void RunConvert(const CalibArgs& args) {
   const StereoRig rig = LoadChecked(args);
-  WriteStereoRig(rig, args.out_path);
+  AtomicOutput out(args.out_path, false);
+  WriteStereoRig(rig, out.temp_path());
+  out.Commit();
   std::cout << json{{"in", args.in_path},
                     {"format", CalibrationFormatName(DetectCalibrationFormat(args.in_path))},
                     {"out", args.out_path},
@@ -180,7 +182,9 @@ void RunCalibrate(const CalibrateArgs& args) {
                      FileName(pair.left_path).c_str(), FileName(pair.right_path).c_str(), status);
       });
   CheckInput(result.success, "calibration failed: " + result.message);
-  WriteStereoRig(result.rig, args.out_path);
+  AtomicOutput out(args.out_path, false);
+  WriteStereoRig(result.rig, out.temp_path());
+  out.Commit();
   std::fprintf(stderr, "drogue calibrate: %s; stereo RMS %.4f px, baseline %.3f mm; wrote %s\n",
                result.message.c_str(), result.rms_stereo_px, result.rig.BaselineMm(),
                args.out_path.c_str());

@@ -1,5 +1,6 @@
 // `drogue experiment`: the paper's Table 1 on the simulator (eval/experiment.h).
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -22,14 +23,23 @@ void RunExperimentCommand(const ExperimentArgs& args) {
   args.options.Check();
   std::unique_ptr<Progress> bar;
   std::string current;
-  const ExperimentResult result =
-      RunExperiment(args.options, [&](const std::string& stage, int done, int total) {
-        if (stage != current) {
-          bar = std::make_unique<Progress>(stage, total);
-          current = stage;
-        }
-        bar->Update(done);
-      });
+  // The dataset and results inside are written atomically (dataset/dataset.h, results.h); a
+  // failed run also removes the output directory if it made it.
+  const bool out_existed = std::filesystem::exists(args.options.out_dir);
+  ExperimentResult result;
+  try {
+    result = RunExperiment(args.options, [&](const std::string& stage, int done, int total) {
+      if (stage != current) {
+        bar = std::make_unique<Progress>(stage, total);
+        current = stage;
+      }
+      bar->Update(done);
+    });
+  } catch (...) {
+    std::error_code error;
+    if (!out_existed) std::filesystem::remove_all(args.options.out_dir, error);
+    throw;
+  }
   bar.reset();
   for (const std::string& note : result.notes) std::fprintf(stderr, "experiment: %s\n", note.c_str());
   std::fprintf(stderr, "experiment: %d frames, render %.1f s, run %.1f s, total %.1f s; %s/experiment.json\n",

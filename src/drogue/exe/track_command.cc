@@ -62,6 +62,7 @@ void RunTrack(TrackArgs& args) {
         if (!p.unreadable.empty()) progress.Note("skipped: " + p.unreadable);
         progress.Update(p.done);
       });
+  writer.Commit();
   progress.Finish();
   std::fprintf(stderr, "track: %d frames, %d lost, %d unreadable, %d detector runs\n",
                summary.frames, summary.lost, summary.unreadable, summary.detections);

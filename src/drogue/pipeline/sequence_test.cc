@@ -84,6 +84,7 @@ SequenceRun RunStageOne(std::vector<Dataset::Frame> frames) {
     ResultsWriter writer(path.string());
     run.summary = RunSequence(SequenceOptions{}, source, stage_one, writer,
                               [&](const SequenceProgress& p) { run.progress.push_back(p); });
+    writer.Commit();
   }
   std::ifstream in(path);
   for (std::string line; std::getline(in, line);) run.results.push_back(ParseJsonLine(line));
