@@ -7,6 +7,7 @@
 
 #include "drogue/detect/channel_features.h"
 #include "drogue/util/error.h"
+#include "drogue/util/file.h"
 
 namespace drogue {
 namespace {
@@ -231,6 +232,7 @@ void WriteBoostedModel(const BoostedModel& model, const std::string& path) {
 }
 
 BoostedModel ReadBoostedModel(const std::string& path) {
+  CheckRegularFile(path, "detector model file");
   cv::FileStorage fs;
   try {
     fs.open(path, cv::FileStorage::READ);
