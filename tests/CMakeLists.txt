@@ -43,3 +43,12 @@ if(TARGET test_e2e_locate_cli)
   add_dependencies(test_e2e_locate_cli drogue)
   target_compile_definitions(test_e2e_locate_cli PRIVATE DROGUE_EXE="$<TARGET_FILE:drogue>")
 endif()
+
+# Hostile files (issue 14): huge image headers, FIFOs and devices, stray output on failure,
+# one stderr line. The timeout fails a reader that blocks on a FIFO.
+drogue_add_test(e2e hostile_files SRCS hostile_files_test.cc DEPS drogue_dataset nlohmann_json::nlohmann_json)
+if(TARGET test_e2e_hostile_files)
+  add_dependencies(test_e2e_hostile_files drogue)
+  target_compile_definitions(test_e2e_hostile_files PRIVATE DROGUE_EXE="$<TARGET_FILE:drogue>")
+  set_tests_properties(e2e/hostile_files PROPERTIES TIMEOUT 300)
+endif()
