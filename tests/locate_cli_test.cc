@@ -122,7 +122,7 @@ TEST_F(LocateCli, TrackSkipsUnreadableAndUnpairedFramesAndGoesOn) {
   const CommandRun video = RunDrogue("track --calib " + (dir_ / "calib.yaml").string() +
                                      " --left-video /nonexistent.avi --right-video /nonexistent.avi");
   EXPECT_EQ(video.exit_code, 2);
-  EXPECT_NE(video.err.find("/nonexistent.avi: cannot open video"), std::string::npos) << video.err;
+  EXPECT_NE(video.err.find("/nonexistent.avi: no such video file"), std::string::npos) << video.err;
 }
 
 }  // namespace
