@@ -19,14 +19,21 @@ void CheckRegularFile(const std::string& path, const std::string& what) {
   CheckInput(fs::is_regular_file(status), path + ": not a regular file (" + what + " expected)");
 }
 
-AtomicOutput::AtomicOutput(const std::string& path, bool directory)  {
+AtomicOutput::AtomicOutput(const std::string& path, bool directory) {
   fs::path target = fs::path(path).lexically_normal();
   if (!target.has_filename()) target = target.parent_path();  // "out/" names "out"
   std::error_code error;
+  if (fs::is_symlink(target, error)) target = fs::canonical(target, error);  // replace its target
   const fs::file_status status = fs::status(target, error);
   CheckInput(!fs::exists(status) || fs::is_directory(status) == directory,
              path + (directory ? ": exists and is not a directory" : ": is a directory"));
   path_ = target.string();
+  if (fs::exists(status) && !directory && !fs::is_regular_file(status)) {
+    // A device or FIFO (/dev/null, /dev/stdout) is written directly: nothing stays behind.
+    temp_path_ = path_;
+    committed_ = true;
+    return;
+  }
   if (directory && !target.parent_path().empty()) {
     fs::create_directories(target.parent_path(), error);
   }
@@ -61,6 +68,7 @@ AtomicOutput::~AtomicOutput() {
 }
 
 void AtomicOutput::Commit() {
+  if (temp_path_ == path_) return;
   std::error_code error;
   if (fs::is_directory(temp_path_)) fs::remove_all(path_, error);
   fs::rename(temp_path_, path_, error);

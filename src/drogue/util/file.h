@@ -22,7 +22,7 @@ void CheckRegularFile(const std::string& path, const std::string& what);
 // (calib.yaml -> calib.tmp-XXXXXX.yaml: writers that pick the format by the extension, like
 // cv::FileStorage, still see it). It is created empty (a file, or a directory if
 // `directory`, then after its missing parent directories); a temporary not committed is
-// removed by the destructor.
+// removed by the destructor. An existing device or FIFO (/dev/null) is written directly.
 class AtomicOutput {
  public:
   // Throws InputError naming `path` if the temporary cannot be created.

@@ -66,6 +66,13 @@ TEST(AtomicOutput, KeepsTheExtensionsAndAppearsOnlyOnCommit) {
   fs::remove_all(dir);
 }
 
+TEST(AtomicOutput, WritesADeviceDirectly) {
+  AtomicOutput output("/dev/null", false);
+  EXPECT_EQ(output.temp_path(), "/dev/null");
+  output.Commit();
+  EXPECT_TRUE(fs::is_character_file("/dev/null"));
+}
+
 TEST(AtomicOutput, ReplacesADirectoryWholeAndRefusesToReplaceAFileByOne) {
   const fs::path dir = FreshDir("atomic_dir");
   fs::create_directories(dir / "out" / "stale");
