@@ -51,6 +51,7 @@ std::string FramePath(const std::string& dir, const std::string& side, int id) {
   return (fs::path(dir) / side / name).string();
 }
 
+// The rig is checked before the temporary directory is created.
 DatasetWriter::DatasetWriter(const std::string& dir, const StereoRig& rig)
     : output_((rig.Check(), dir), true), dir_(output_.temp_path()), rig_(rig) {
   for (const char* sub : {"left", "right"}) {
