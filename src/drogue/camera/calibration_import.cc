@@ -2,7 +2,6 @@
 
 #include <cctype>
 #include <cmath>
-#include <cstdlib>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -13,6 +12,7 @@
 
 #include "drogue/camera/calibration_io.h"
 #include "drogue/util/error.h"
+#include "drogue/util/parse_number.h"
 
 namespace drogue {
 namespace {
@@ -111,10 +111,10 @@ std::optional<cv::Size> ReadStorageImageSize(const cv::FileStorage& fs, const st
 
 // --- Bouguet Calib_Results_stereo.m ---
 
-// The `name = value` statements of a MATLAB script, comments removed, value text by name
-// (the last assignment wins). Statements end at ';', ',' or a line end outside brackets;
+// The `name = value` statements of a MATLAB script, comments removed: the value texts by
+// name, in the order assigned. Statements end at ';', ',' or a line end outside brackets;
 // statements that are not a plain assignment are skipped.
-std::map<std::string, std::string> ReadMatlabAssignments(const std::string& path) {
+std::map<std::string, std::vector<std::string>> ReadMatlabAssignments(const std::string& path) {
   std::string text;
   {
     std::istringstream lines(ReadText(path));
@@ -133,7 +133,7 @@ std::map<std::string, std::string> ReadMatlabAssignments(const std::string& path
       statements.back() += c == '\n' ? ';' : c;  // a line end inside brackets ends a row
     }
   }
-  std::map<std::string, std::string> values;
+  std::map<std::string, std::vector<std::string>> values;
   for (const std::string& statement : statements) {
     const auto eq = statement.find('=');
     if (eq == std::string::npos || statement.compare(eq, 2, "==") == 0) continue;
@@ -142,18 +142,21 @@ std::map<std::string, std::string> ReadMatlabAssignments(const std::string& path
         !name.empty() && std::isalpha(static_cast<unsigned char>(name[0])) &&
         name.find_first_not_of(
             "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_") == std::string::npos;
-    if (is_identifier) values[name] = Trim(statement.substr(eq + 1));
+    if (is_identifier) values[name].push_back(Trim(statement.substr(eq + 1)));
   }
   return values;
 }
 
-// The numbers of variable `name`: a scalar or a bracketed vector (separators ; , blanks).
-std::vector<double> MatlabNumbers(const std::map<std::string, std::string>& values,
+// The numbers of variable `name`, assigned once: a scalar or a bracketed vector (separators
+// ; , blanks), each a decimal number (ParseDouble).
+std::vector<double> MatlabNumbers(const std::map<std::string, std::vector<std::string>>& values,
                                   const std::string& path, const std::string& name,
                                   size_t count) {
   const auto it = values.find(name);
   CheckInput(it != values.end(), path + ": missing variable " + name);
-  std::string text = it->second;
+  CheckInput(it->second.size() == 1, path + ": variable " + name + " is assigned " +
+                                         std::to_string(it->second.size()) + " times");
+  std::string text = it->second.front();
   if (!text.empty() && text.back() == '\'') text.pop_back();  // a transposed vector
   text = Trim(text);
   const std::string ill_formed = path + ": variable " + name + " is not a numeric " +
@@ -168,21 +171,15 @@ std::vector<double> MatlabNumbers(const std::map<std::string, std::string>& valu
   std::vector<double> numbers;
   std::istringstream tokens(text);
   for (std::string token; tokens >> token;) {
-    char* end = nullptr;
-    const double value = std::strtod(token.c_str(), &end);
-    CheckInput(end == token.c_str() + token.size(), ill_formed);
-    numbers.push_back(value);
+    numbers.push_back(ParseDouble(token, path + ": variable " + name));
   }
   CheckInput(numbers.size() == count, path + ": variable " + name + " must have " +
                                           std::to_string(count) + " values, found " +
                                           std::to_string(numbers.size()));
-  for (const double value : numbers) {
-    CheckInput(std::isfinite(value), path + ": variable " + name + " has a non-finite value");
-  }
   return numbers;
 }
 
-void ReadBouguetCamera(const std::map<std::string, std::string>& values, const std::string& path,
+void ReadBouguetCamera(const std::map<std::string, std::vector<std::string>>& values, const std::string& path,
                        const std::string& side, cv::Matx33d& K, cv::Vec<double, 5>& D) {
   const auto fc = MatlabNumbers(values, path, "fc_" + side, 2);
   const auto cc = MatlabNumbers(values, path, "cc_" + side, 2);
@@ -216,7 +213,7 @@ CalibrationFormat DetectCalibrationFormat(const std::string& path) {
   CheckInput(LooksLikeFileStorage(text),
              path + ": not a recognized calibration file (expected the canonical YAML, OpenCV "
                     "stereo_calib's intrinsics.yml or Bouguet's Calib_Results_stereo.m)");
-  const cv::FileStorage fs = OpenCalibrationStorage(path);
+  const cv::FileStorage fs = OpenFileStorage(path, "calibration");
   if (!fs["K1"].empty()) return CalibrationFormat::kCanonical;
   if (!fs["M1"].empty()) return CalibrationFormat::kOpenCvSample;
   throw InputError(path + ": has neither key K1 (canonical calibration) nor M1 (OpenCV "
@@ -226,9 +223,9 @@ CalibrationFormat DetectCalibrationFormat(const std::string& path) {
 StereoRig ImportOpenCvStereoCalib(const std::string& intrinsics_path,
                                   const std::string& extrinsics_path,
                                   std::optional<cv::Size> image_size) {
-  const cv::FileStorage intrinsics = OpenCalibrationStorage(intrinsics_path);
+  const cv::FileStorage intrinsics = OpenFileStorage(intrinsics_path, "calibration");
   const std::string& rt_path = extrinsics_path.empty() ? intrinsics_path : extrinsics_path;
-  const cv::FileStorage extrinsics = OpenCalibrationStorage(rt_path);
+  const cv::FileStorage extrinsics = OpenFileStorage(rt_path, "calibration");
   StereoRig rig;
   rig.K1 = ReadStorage3x3(intrinsics, intrinsics_path, "M1");
   CheckFocalLengths(rig.K1, intrinsics_path + ": key M1");
@@ -261,8 +258,10 @@ StereoRig ImportBouguetStereo(const std::string& path, std::optional<cv::Size> i
   if (values.count("nx") || values.count("ny")) {
     const double nx = MatlabNumbers(values, path, "nx", 1)[0];
     const double ny = MatlabNumbers(values, path, "ny", 1)[0];
-    CheckInput(nx > 0 && ny > 0 && nx == std::floor(nx) && ny == std::floor(ny),
-               path + ": variables nx, ny must be positive integers");
+    CheckInput(nx >= 1 && ny >= 1 && nx <= kMaxImageSidePx && ny <= kMaxImageSidePx &&
+                   nx == std::floor(nx) && ny == std::floor(ny),
+               path + ": variables nx, ny must be integers in 1.." +
+                   std::to_string(kMaxImageSidePx));
     size_in_file = cv::Size(static_cast<int>(nx), static_cast<int>(ny));
   }
   rig.image_size = ResolveImageSize(image_size, size_in_file, path, "no nx, ny");

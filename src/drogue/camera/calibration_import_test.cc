@@ -150,9 +150,14 @@ TEST(BouguetImport, BadFilesThrowInputErrorNamingTheFileAndVariable) {
   const std::vector<Case> cases = {
       {"om", "", "missing variable om"},
       {"T", "T = [ 1 ; 2 ];", "variable T must have 3 values, found 2"},
-      {"fc_left", "fc_left = [ NaN ; 2788.5 ];", "variable fc_left has a non-finite value"},
+      {"fc_left", "fc_left = [ NaN ; 2788.5 ];", "variable fc_left: 'NaN' is not a finite number"},
+      {"cc_left", "cc_left = [ 1226.6xyz ; 727.5 ];", "variable cc_left: '1226.6xyz' is not a"},
+      {"cc_right", "cc_right = [ 0x4c2 ; 727.5 ];", "variable cc_right: '0x4c2' is not a"},
+      {"T", "T = [ 1e999 ; 0 ; 0 ];", "variable T: '1e999' is not a finite number"},
+      {"nx", "nx = 1936;\nnx = 640;", "variable nx is assigned 2 times"},
+      {"ny", "ny = 99999999999;", "variables nx, ny must be integers in 1..100000"},
       {"fc_right", "fc_right = [ 0 ; 2805.9 ];", "variable fc_right has a non-positive focal"},
-      {"kc_left", "kc_left = [ 0 ; zero ; 0 ; 0 ; 0 ];", "variable kc_left is not a numeric"},
+      {"kc_left", "kc_left = [ 0 ; zero ; 0 ; 0 ; 0 ];", "variable kc_left: 'zero' is not a number"},
   };
   for (const Case& c : cases) {
     const std::string path = dir.Write("bad_" + c.variable + ".m",

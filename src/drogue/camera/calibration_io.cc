@@ -1,11 +1,17 @@
 #include "drogue/camera/calibration_io.h"
 
 #include <cmath>
+#include <cctype>
+#include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <limits>
+#include <sstream>
 
 #include <opencv2/core/persistence.hpp>
 
 #include "drogue/util/error.h"
+#include "drogue/util/parse_number.h"
 
 namespace drogue {
 namespace {
@@ -21,6 +27,55 @@ cv::Mat ReadMatrix(const cv::FileStorage& fs, const std::string& path, const std
                  std::to_string(cols) + ", found " + std::to_string(m.rows) + "x" +
                  std::to_string(m.cols));
   return m;
+}
+
+// Refuses the integer literals OpenCV's FileStorage would misread (see OpenFileStorage):
+// every token outside quotes and comments that starts with a digit (after a sign) and has
+// no '.' and no exponent must be a decimal int without a leading zero. The message names the
+// line and, on a YAML `key: value` line, the key.
+void CheckStorageIntegers(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  int line_number = 0;
+  for (std::string line; std::getline(in, line);) {
+    ++line_number;
+    std::string text;
+    char quote = 0;
+    for (const char c : line) {
+      if (quote) {
+        if (c == quote) quote = 0;
+        continue;
+      }
+      if (c == '"' || c == '\'') {
+        quote = c;
+        text += ' ';
+      } else if (c == '#') {
+        break;
+      } else {
+        text += std::strchr(",[]{}:<>/=", c) ? ' ' : c;
+      }
+    }
+    const std::size_t key_begin = line.find_first_not_of(" \t");
+    const std::size_t colon = line.find(':');
+    const std::string key =
+        key_begin < colon && colon != std::string::npos &&
+                line.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_",
+                                       key_begin) == colon
+            ? line.substr(key_begin, colon - key_begin)
+            : "";
+    std::istringstream tokens(text);
+    for (std::string token; tokens >> token;) {
+      const std::size_t digits = token.find_first_not_of("+-");
+      if (digits != 1 && digits != 0) continue;
+      if (!std::isdigit(static_cast<unsigned char>(token[digits]))) continue;
+      const bool hex = token.compare(digits, 2, "0x") == 0 || token.compare(digits, 2, "0X") == 0;
+      if (!hex && token.find_first_of(".eE") != std::string::npos) continue;
+      const std::string where =
+          path + ": line " + std::to_string(line_number) + (key.empty() ? "" : ": key " + key);
+      CheckInput(!hex && (token.size() == digits + 1 || token[digits] != '0'),
+                 where + ": '" + token + "' is not a decimal integer");
+      ParseInt(token, std::numeric_limits<int>::min(), std::numeric_limits<int>::max(), where);
+    }
+  }
 }
 
 int ReadInt(const cv::FileStorage& fs, const std::string& path, const std::string& key) {
@@ -50,21 +105,25 @@ cv::Mat ReadStorageMatrix(const cv::FileStorage& fs, const std::string& path,
   return m;
 }
 
-cv::FileStorage OpenCalibrationStorage(const std::string& path) {
+cv::FileStorage OpenFileStorage(const std::string& path, const std::string& kind) {
   // Checked first: OpenCV would log its own line about a missing file.
-  CheckInput(std::filesystem::is_regular_file(path), path + ": no such calibration file");
+  CheckInput(std::filesystem::is_regular_file(path), path + ": no such " + kind + " file");
+  CheckStorageIntegers(path);
   cv::FileStorage fs;
   try {
     fs.open(path, cv::FileStorage::READ);
-  } catch (const cv::Exception&) {
-    throw InputError(path + ": not a readable OpenCV YAML/XML calibration file");
+  } catch (const cv::Exception& e) {
+    // OpenCV's parse errors carry "FILE(LINE): problem" in e.func (and the parser's
+    // function name in e.err).
+    throw InputError(path + ": not a readable OpenCV YAML/XML " + kind + " file" +
+                     (e.code == cv::Error::StsParseError ? " (" + e.func + ")" : ""));
   }
-  CheckInput(fs.isOpened(), path + ": cannot open calibration file");
+  CheckInput(fs.isOpened(), path + ": cannot open " + kind + " file");
   return fs;
 }
 
 StereoRig ReadStereoRig(const std::string& path) {
-  const cv::FileStorage fs = OpenCalibrationStorage(path);
+  const cv::FileStorage fs = OpenFileStorage(path, "calibration");
   StereoRig rig;
   rig.image_size.width = ReadInt(fs, path, "image_width");
   rig.image_size.height = ReadInt(fs, path, "image_height");

@@ -17,9 +17,13 @@ namespace drogue {
 // problem (unreadable, missing key, wrong matrix size, non-finite value, bad rig).
 StereoRig ReadStereoRig(const std::string& path);
 
-// Opens an OpenCV FileStorage file for reading. Throws InputError naming the file if it
-// cannot be opened or parsed.
-cv::FileStorage OpenCalibrationStorage(const std::string& path);
+// Opens an OpenCV FileStorage file (a `kind` file: "calibration", "scenario") for reading.
+// Throws InputError naming the file if it cannot be opened or parsed (with OpenCV's line
+// number), or if it holds an integer that FileStorage would misread: OpenCV parses integers
+// with strtol in base 0 and casts them to int, so 0x4c2 would be hexadecimal, 012 octal and
+// 99999999999 would wrap; every integer must be decimal, without a leading zero, and fit
+// an int.
+cv::FileStorage OpenFileStorage(const std::string& path, const std::string& kind);
 
 // The matrix under `key` of a FileStorage file, any shape, as CV_64F: the one matrix reader of
 // the canonical format and of the importers (calibration_import.h). Throws InputError naming

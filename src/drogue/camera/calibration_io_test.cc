@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <map>
 
 #include <gtest/gtest.h>
@@ -116,6 +117,42 @@ TEST(CalibrationIo, ARigThatFailsCheckIsAnInputErrorNamingTheFile) {
   WriteCanonicalWith(TestRig(), file.path(), {{"R", 2 * cv::Mat::eye(3, 3, CV_64F)}});
   const std::string message = ReadError(file.path());
   EXPECT_EQ(message.rfind(file.path() + ": ", 0), 0u) << message;
+}
+
+// The canonical file of TestRig() as written, with `line` (a key: value line) replaced.
+std::string CanonicalTextWith(const std::string& key, const std::string& value) {
+  const TempFile file("canonical.yaml");
+  WriteStereoRig(TestRig(), file.path());
+  std::ifstream in(file.path());
+  std::string text;
+  for (std::string line; std::getline(in, line);) {
+    text += (line.rfind(key + ":", 0) == 0 ? key + ": " + value : line) + "\n";
+  }
+  return text;
+}
+
+TEST(CalibrationIo, IntegersFileStorageWouldMisreadAreRefusedNamingTheLine) {
+  struct Case {
+    std::string name, key, value, expected;
+  };
+  const std::vector<Case> cases = {
+      {"wrap", "image_width", "99999999999", "line 3: key image_width: 99999999999 is outside"},
+      {"wrap_in_range", "image_width", "4294968232", "line 3: key image_width: 4294968232 is outside"},
+      {"hex", "image_height", "0x4c2", "line 4: key image_height: '0x4c2' is not a decimal integer"},
+      {"octal", "image_height", "012", "line 4: key image_height: '012' is not a decimal integer"},
+      {"garbage", "image_width", "1226.6xyz", "not a readable OpenCV YAML/XML calibration file"},
+      {"too_large", "image_width", "200000", "image_width and image_height must be in 1..100000"},
+  };
+  for (const Case& c : cases) {
+    const TempFile file(c.name + ".yaml");
+    std::ofstream(file.path()) << CanonicalTextWith(c.key, c.value);
+    const std::string message = ReadError(file.path());
+    EXPECT_NE(message.find(file.path() + ": "), std::string::npos) << c.name << ": " << message;
+    EXPECT_NE(message.find(c.expected), std::string::npos) << c.name << ": " << message;
+  }
+  const TempFile fine("fine.yaml");
+  std::ofstream(fine.path()) << CanonicalTextWith("image_width", "1936");
+  EXPECT_EQ(ReadError(fine.path()), "");
 }
 
 TEST(CalibrationIo, MissingFileIsAnInputErrorNamingIt) {

@@ -18,22 +18,42 @@ void CheckFinite(const M& m, const std::string& name) {
   }
 }
 
-void CheckCameraMatrix(const cv::Matx33d& K, const std::string& name) {
+void CheckCameraMatrix(const cv::Matx33d& K, cv::Size image_size, const std::string& name) {
   CheckFinite(K, name);
   CheckInput(K(0, 0) > 0 && K(1, 1) > 0, "calibration: " + name + " has a non-positive focal length");
+  CheckInput(K(0, 0) <= kMaxFocalLengthPx && K(1, 1) <= kMaxFocalLengthPx,
+             "calibration: " + name + " has a focal length above " +
+                 std::to_string(static_cast<int>(kMaxFocalLengthPx)) + " px");
+  const double w = image_size.width, h = image_size.height;
+  CheckInput(K(0, 2) >= -w && K(0, 2) <= 2 * w && K(1, 2) >= -h && K(1, 2) <= 2 * h,
+             "calibration: " + name + " has its principal point more than one image size "
+                 "outside the " + std::to_string(image_size.width) + "x" +
+                 std::to_string(image_size.height) + " image");
   CheckInput(K(1, 0) == 0 && K(2, 0) == 0 && K(2, 1) == 0 && K(2, 2) == 1,
              "calibration: " + name + " is not an upper-triangular camera matrix with K(2,2) = 1");
+}
+
+void CheckDistortion(const cv::Vec<double, 5>& D, const std::string& name) {
+  CheckFinite(D, name);
+  for (int i = 0; i < 5; ++i) {
+    CheckInput(std::abs(D[i]) <= kMaxDistortionCoefficient,
+               "calibration: " + name + " has a coefficient above " +
+                   std::to_string(static_cast<int>(kMaxDistortionCoefficient)) +
+                   " in magnitude");
+  }
 }
 
 }  // namespace
 
 void StereoRig::Check() const {
-  CheckInput(image_size.width > 0 && image_size.height > 0,
-             "calibration: image_width and image_height must be positive");
-  CheckCameraMatrix(K1, "K1");
-  CheckCameraMatrix(K2, "K2");
-  CheckFinite(D1, "D1");
-  CheckFinite(D2, "D2");
+  CheckInput(image_size.width > 0 && image_size.height > 0 && image_size.width <= kMaxImageSidePx &&
+                 image_size.height <= kMaxImageSidePx,
+             "calibration: image_width and image_height must be in 1.." +
+                 std::to_string(kMaxImageSidePx));
+  CheckCameraMatrix(K1, image_size, "K1");
+  CheckCameraMatrix(K2, image_size, "K2");
+  CheckDistortion(D1, "D1");
+  CheckDistortion(D2, "D2");
   CheckFinite(R, "R");
   CheckFinite(T_mm, "T");
   const cv::Matx33d should_be_identity = R.t() * R;

@@ -16,6 +16,14 @@
 
 namespace drogue {
 
+// Physical limits of StereoRig::Check(): image sides 1..kMaxImageSidePx; focal lengths
+// in (0, kMaxFocalLengthPx]; each principal point coordinate within one image size outside
+// the image (-width..2*width, -height..2*height); every distortion coefficient at most
+// kMaxDistortionCoefficient in magnitude.
+constexpr int kMaxImageSidePx = 100000;
+constexpr double kMaxFocalLengthPx = 1e6;
+constexpr double kMaxDistortionCoefficient = 1e3;
+
 struct StereoRig {
   cv::Size image_size;           // of both cameras, pixels
   cv::Matx33d K1 = cv::Matx33d::eye();  // left camera matrix, pixels
@@ -25,8 +33,9 @@ struct StereoRig {
   cv::Matx33d R = cv::Matx33d::eye();   // rotation right_from_left
   cv::Vec3d T_mm = {};           // translation right_from_left, mm
 
-  // Throws InputError naming the field when the rig is not usable: non-positive image size
-  // or focal length, non-finite values, R not a rotation, zero baseline.
+  // Throws InputError naming the field when the rig is not usable: non-finite values, R not
+  // a rotation, zero baseline, or a value outside the physical limits below, which every
+  // real camera meets (so that a typo is refused instead of losing every frame).
   void Check() const;
 
   double BaselineMm() const { return cv::norm(T_mm); }
