@@ -2,15 +2,19 @@
 
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
+#include <limits>
 #include <fstream>
 #include <sstream>
 
 #include "drogue/util/error.h"
+#include "drogue/util/parse_number.h"
 
 namespace drogue {
 namespace {
 constexpr const char* kHeader = "frame,u,v,X,Y,Z,ax,ay,az";
+constexpr const char* kColumns[9] = {"frame", "u", "v", "X", "Y", "Z", "ax", "ay", "az"};
+// The axis is written with 9 decimals, so a unit axis reads back well within this.
+constexpr double kAxisNormTolerance = 1e-6;
 }  // namespace
 
 void WriteGroundTruth(const std::vector<GroundTruthRow>& rows, const std::string& path) {
@@ -39,23 +43,19 @@ std::vector<GroundTruthRow> ReadGroundTruth(const std::string& path) {
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line.empty()) continue;
     const std::string where = path + ": line " + std::to_string(line_number) + ": ";
-    std::vector<double> values;
-    std::stringstream fields(line);
-    std::string field;
-    while (std::getline(fields, field, ',')) {
-      char* end = nullptr;
-      const double value = std::strtod(field.c_str(), &end);
-      CheckInput(!field.empty() && end == field.c_str() + field.size(),
-                 where + "'" + field + "' is not a number");
-      CheckInput(std::isfinite(value), where + "non-finite value");
-      values.push_back(value);
-    }
-    CheckInput(values.size() == 9, where + "expected 9 fields, found " +
-                                       std::to_string(values.size()));
-    CheckInput(values[0] >= 0 && values[0] == std::floor(values[0]),
-               where + "frame must be a non-negative integer");
+    std::vector<std::string> fields;
+    std::stringstream text(line);
+    for (std::string field; std::getline(text, field, ',');) fields.push_back(field);
+    CheckInput(fields.size() == 9, where + "expected 9 fields, found " +
+                                       std::to_string(fields.size()));
+    double values[9];
+    for (int i = 0; i < 9; ++i) values[i] = ParseDouble(fields[i], where + kColumns[i]);
+    const cv::Vec3d axis(values[6], values[7], values[8]);
+    CheckInput(std::abs(cv::norm(axis) - 1) <= kAxisNormTolerance,
+               where + "axis (ax,ay,az) must be a unit vector");
     GroundTruthRow r;
-    r.frame = static_cast<int>(values[0]);
+    r.frame = static_cast<int>(
+        ParseInt(fields[0], 0, std::numeric_limits<int>::max(), where + kColumns[0]));
     r.center_px = {values[1], values[2]};
     r.center_in_left_mm = {values[3], values[4], values[5]};
     r.axis_in_left = {values[6], values[7], values[8]};

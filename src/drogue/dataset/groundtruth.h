@@ -23,8 +23,9 @@ struct GroundTruthRow {
 void WriteGroundTruth(const std::vector<GroundTruthRow>& rows, const std::string& path);
 
 // Reads the file (blank lines skipped, CRLF line ends accepted); throws InputError naming
-// the file and line for a wrong header, a line with the wrong number of fields, a
-// non-number, a non-finite value or a frame that is not a non-negative integer.
+// the file, line and column for a wrong header, a line with the wrong number of fields, a
+// field that is not a finite decimal number (ParseDouble), a frame that is not an integer in
+// 0..INT_MAX, or an axis that is not a unit vector (within 1e-6).
 std::vector<GroundTruthRow> ReadGroundTruth(const std::string& path);
 
 }  // namespace drogue

@@ -96,9 +96,15 @@ TEST(GroundTruth, BadFilesThrowInputErrorNamingTheFileAndLine) {
       {"empty", "", "line 1: header must be"},
       {"fields", header + "0,1,2,3,4,5,0,0\n", "line 2: expected 9 fields, found 8"},
       {"number", header + "0,1,2,3,4,5,0,0,1\n1,1,2x,3,4,5,0,0,1\n",
-       "line 3: '2x' is not a number"},
-      {"finite", header + "0,1,nan,3,4,5,0,0,1\n", "line 2: non-finite value"},
-      {"frame", header + "1.5,1,2,3,4,5,0,0,1\n", "line 2: frame must be a non-negative integer"},
+       "line 3: v: '2x' is not a number"},
+      {"hex", header + "0,0x4c2,2,3,4,5,0,0,1\n", "line 2: u: '0x4c2' is not a number"},
+      {"finite", header + "0,1,nan,3,4,5,0,0,1\n", "line 2: v: 'nan' is not a finite number"},
+      {"overflow", header + "0,1,1e999,3,4,5,0,0,1\n", "line 2: v: '1e999' is not a finite"},
+      {"frame", header + "1.5,1,2,3,4,5,0,0,1\n", "line 2: frame: '1.5' is not an integer"},
+      {"negative", header + "-1,1,2,3,4,5,0,0,1\n", "line 2: frame: -1 is outside"},
+      {"wrap", header + "4294967296,1,2,3,4,5,0,0,1\n", "line 2: frame: 4294967296 is outside"},
+      {"zero axis", header + "0,1,2,3,4,5,0,0,0\n", "line 2: axis (ax,ay,az) must be a unit"},
+      {"long axis", header + "0,1,2,3,4,5,0,0,2\n", "line 2: axis (ax,ay,az) must be a unit"},
   };
   for (const Case& c : cases) {
     const TempFile file(c.name + ".csv");

@@ -16,6 +16,9 @@ namespace {
 using Json = nlohmann::ordered_json;
 
 constexpr double kAxisNormTolerance = 1e-6;
+// The largest magnitude the reader accepts for a number (px, mm, ms, confidence): far beyond
+// any real value, and small enough that sums of squares in the metrics stay finite.
+constexpr double kMaxReadMagnitude = 1e9;
 
 bool AllFinite(std::initializer_list<double> values) {
   for (double v : values) {
@@ -70,7 +73,10 @@ const Json& Require(const Json& j, const char* key) {
 
 double Number(const Json& value, const std::string& key) {
   CheckInput(value.is_number(), "\"" + key + "\" must be a number");
-  return value.get<double>();
+  const double number = value.get<double>();
+  CheckInput(std::abs(number) <= kMaxReadMagnitude,
+             "\"" + key + "\" must be at most 1e9 in magnitude");
+  return number;
 }
 
 std::string String(const Json& value, const char* key) {
@@ -122,7 +128,7 @@ FrameResult ParseJsonLine(const std::string& line) {
   Json j;
   try {
     j = Json::parse(line);
-  } catch (const Json::parse_error& e) {
+  } catch (const Json::exception& e) {  // parse_error, or out_of_range for 1e999
     throw InputError(std::string("not JSON: ") + e.what());
   }
   CheckInput(j.is_object(), "not a JSON object");

@@ -51,8 +51,8 @@ struct FrameResult {
 std::string ToJsonLine(const FrameResult& result);
 
 // Parses one line written by ToJsonLine. Throws InputError describing what is malformed
-// (not JSON, a missing or mistyped key, a violated rule of ToJsonLine). Unknown keys are
-// ignored.
+// (not JSON, a number too large for a double, a missing or mistyped key, a number above
+// 1e9 in magnitude, a violated rule of ToJsonLine). Unknown keys are ignored.
 FrameResult ParseJsonLine(const std::string& line);
 
 // Writes results one line at a time, flushing every line so that nothing already written is

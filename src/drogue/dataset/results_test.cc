@@ -107,6 +107,9 @@ TEST(FrameResultJson, ParserRejectsMalformedLines) {
       std::string(R"({"frame":1,"status":"ok","center_px":[NaN,2],)") + kTiming + "}",
       std::string(R"({"frame":1,"status":"ok","center_px":[1],)") + kTiming + "}",
       std::string(R"({"frame":1,"status":"ok","center_px":[1,null],)") + kTiming + "}",
+      std::string(R"({"frame":1,"status":"ok","center_px":[1e999,2],)") + kTiming + "}",
+      std::string(R"({"frame":1,"status":"ok","center_px":[1e300,2],)") + kTiming + "}",
+      std::string(R"({"frame":1,"status":"ok","center_px":[1,"2"],)") + kTiming + "}",
       std::string(R"({"frame":1,"status":"lost","center_px":[1,2],)") + kTiming + "}",
       R"({"frame":1,"status":"lost","method":"m","timing_ms":{}})",    // no confidence
       R"({"frame":1,"status":"lost","confidence":1,"timing_ms":{}})",  // no method
