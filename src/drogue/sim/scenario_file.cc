@@ -2,12 +2,28 @@
 
 #include <cmath>
 #include <filesystem>
+#include <iomanip>
+#include <limits>
+#include <optional>
+#include <sstream>
 
 #include "drogue/camera/calibration_io.h"
 #include "drogue/util/error.h"
 
 namespace drogue {
 namespace {
+
+// A closed range of values a key accepts.
+struct Range {
+  double min, max;
+};
+
+// Any number read: far beyond every real position (mm), angle or gain.
+constexpr Range kAnyNumber = {-1e9, 1e9};
+// Seeds: the non-negative ints (FileStorage holds no larger integer).
+constexpr Range kSeed = {0, 2147483647};
+// Frames of one file (a sweep's steps, the poses listed).
+constexpr Range kFrames = {1, 100000};
 
 // Reading of scenario files: every error names the file and the key.
 class FileReader {
@@ -21,21 +37,41 @@ class FileReader {
     if (node.empty() || node.isNone()) Fail(key, "is missing");
     return node;
   }
-  double Number(const cv::FileNode& node, const std::string& key) const {
+  double Number(const cv::FileNode& node, const std::string& key,
+                Range range = kAnyNumber) const {
     Required(node, key);
     if (!node.isReal() && !node.isInt()) Fail(key, "must be a number");
-    return static_cast<double>(node);
+    const double number = static_cast<double>(node);
+    if (!(number >= range.min && number <= range.max)) {
+      std::ostringstream text;
+      text << std::setprecision(12) << "must be in [" << range.min << ", " << range.max << "]";
+      Fail(key, text.str());
+    }
+    return number;
   }
+  // An integer key: also refuses a fraction.
+  long long Integer(const cv::FileNode& node, const std::string& key, Range range) const {
+    const double number = Number(node, key, range);
+    if (number != std::floor(number)) Fail(key, "must be an integer");
+    return static_cast<long long>(number);
+  }
+  // Integer fields take their type's range unless given a narrower one.
   template <typename T>
   void Optional(const cv::FileNode& parent, const char* name, const std::string& prefix,
-                T* value) const {
+                T* value, std::optional<Range> range = std::nullopt) const {
     const cv::FileNode node = parent[name];
     if (node.empty() || node.isNone()) return;
-    const double number = Number(node, prefix + name);
+    const std::string key = prefix + name;
     if constexpr (std::is_same_v<T, bool>) {
-      *value = number != 0;
+      *value = Number(node, key) != 0;
+    } else if constexpr (std::is_same_v<T, std::uint64_t>) {
+      *value = static_cast<T>(Integer(node, key, range.value_or(kSeed)));
+    } else if constexpr (std::is_integral_v<T>) {
+      *value = static_cast<T>(Integer(node, key,
+                       range.value_or(Range{static_cast<double>(std::numeric_limits<int>::min()),
+                                            static_cast<double>(std::numeric_limits<int>::max())})));
     } else {
-      *value = static_cast<T>(number);
+      *value = static_cast<T>(Number(node, key, range.value_or(kAnyNumber)));
     }
   }
   template <int N>
@@ -67,8 +103,8 @@ void ReadModel(const FileReader& r, const cv::FileNode& n, DrogueModel* m) {
   r.Optional(n, "depth_mm", p, &m->depth_mm);
   r.Optional(n, "hole_diameter_mm", p, &m->hole_diameter_mm);
   r.Optional(n, "rim_annulus_width_mm", p, &m->rim_annulus_width_mm);
-  r.Optional(n, "num_bands", p, &m->num_bands);
-  r.Optional(n, "num_struts", p, &m->num_struts);
+  r.Optional(n, "num_bands", p, &m->num_bands, Range{1, 1000});
+  r.Optional(n, "num_struts", p, &m->num_struts, Range{0, 1000});
   r.Optional(n, "strut_width_mm", p, &m->strut_width_mm);
   r.Optional(n, "light_albedo", p, &m->light_albedo);
   r.Optional(n, "dark_albedo", p, &m->dark_albedo);
@@ -83,7 +119,7 @@ void ReadModel(const FileReader& r, const cv::FileNode& n, DrogueModel* m) {
 void ReadSensor(const FileReader& r, const cv::FileNode& n, SensorOptions* s) {
   const std::string p = "sensor.";
   r.Optional(n, "enabled", p, &s->enabled);
-  r.Optional(n, "blur_sigma_px", p, &s->blur_sigma_px);
+  r.Optional(n, "blur_sigma_px", p, &s->blur_sigma_px, Range{0, 100});
   r.Optional(n, "gain_left", p, &s->gain_left);
   r.Optional(n, "gain_right", p, &s->gain_right);
   r.Optional(n, "read_noise_gray", p, &s->read_noise_gray);
@@ -138,6 +174,7 @@ void AddFilePose(Scenario* s, const ScenarioFrame& defaults, const DroguePose& p
 void ReadPoses(const FileReader& r, const cv::FileNode& poses, const ScenarioFrame& defaults,
                Scenario* s) {
   if (!poses.isSeq()) r.Fail("poses", "must be a list");
+  if (poses.size() > kFrames.max) r.Fail("poses", "has more than 100000 entries");
   for (int i = 0; i < static_cast<int>(poses.size()); ++i) {
     const cv::FileNode p = poses[i];
     const std::string prefix = "poses[" + std::to_string(i) + "].";
@@ -158,13 +195,11 @@ void ReadSweep(const FileReader& r, const cv::FileNode& sweep, const ScenarioFra
                Scenario* s) {
   const cv::Vec3d start = r.Vector<3>(sweep["start_mm"], "sweep.start_mm");
   const cv::Vec3d end = r.Vector<3>(sweep["end_mm"], "sweep.end_mm");
-  const double steps = r.Number(sweep["steps"], "sweep.steps");
-  if (steps < 1 || steps != std::floor(steps)) r.Fail("sweep.steps", "must be a positive integer");
+  const int count = static_cast<int>(r.Integer(sweep["steps"], "sweep.steps", kFrames));
   double yaw = 0, pitch = 0, roll = 0;
   r.Optional(sweep, "yaw_deg", "sweep.", &yaw);
   r.Optional(sweep, "pitch_deg", "sweep.", &pitch);
   r.Optional(sweep, "roll_deg", "sweep.", &roll);
-  const int count = static_cast<int>(steps);
   for (int i = 0; i < count; ++i) {
     const double f = count == 1 ? 0 : static_cast<double>(i) / (count - 1);
     AddFilePose(s, defaults, FacingPose(start + f * (end - start), yaw, pitch, roll), true);
@@ -175,13 +210,7 @@ void ReadSweep(const FileReader& r, const cv::FileNode& sweep, const ScenarioFra
 
 Scenario LoadScenarioFile(const std::string& path) {
   const FileReader r(path);
-  cv::FileStorage fs;
-  try {
-    fs.open(path, cv::FileStorage::READ);
-  } catch (const cv::Exception& e) {
-    throw InputError(path + ": cannot parse scenario file: " + e.err);
-  }
-  CheckInput(fs.isOpened(), path + ": cannot read scenario file");
+  const cv::FileStorage fs = OpenFileStorage(path, "scenario");
   const cv::FileNode root = fs.root();
   Scenario s;
   s.name = std::filesystem::path(path).stem().string();
@@ -224,6 +253,10 @@ Scenario LoadScenarioFile(const std::string& path) {
       ReadPoses(r, poses, defaults, &s);
     } else {
       ReadSweep(r, sweep, defaults, &s);
+    }
+    if (s.frames.empty()) {
+      r.Fail(has_poses ? "poses" : "sweep",
+             "gives no frame to render (every pose puts the drogue outside an image)");
     }
   } catch (const cv::Exception& e) {
     throw InputError(path + ": " + e.err);

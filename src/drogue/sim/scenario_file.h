@@ -18,7 +18,12 @@
 //   sweep:                          # ... or a linear sweep
 //     { start_mm: [-200, 0, 2000], end_mm: [200, 0, 2000], steps: 11,
 //       yaw_deg: 0, pitch_deg: 0, roll_deg: 0 }
-// A visible pose whose drogue leaves an image is skipped (sim/scenario.h).
+// A visible pose whose drogue leaves an image is skipped (sim/scenario.h); a file whose every
+// pose is skipped is refused.
+// Limits (beyond the Options' own Check()): every number in [-1e9, 1e9]; integers decimal
+// and within an int (calibration_io.h, OpenFileStorage); seeds 0..2147483647; sweep.steps
+// and the number of poses 1..100000; model.num_bands 1..1000, model.num_struts 0..1000;
+// sensor.blur_sigma_px 0..100.
 #pragma once
 
 #include <string>

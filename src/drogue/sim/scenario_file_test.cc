@@ -135,6 +135,51 @@ TEST(LoadScenarioFile, UnreadableOrMalformedFilesThrowInputError) {
   }
 }
 
+// The InputError's message of LoadScenarioFile on `text` ("" if nothing was thrown).
+std::string LoadError(const fs::path& path, const std::string& text) {
+  try {
+    LoadScenarioFile(WriteFile(path, text).string());
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(LoadScenarioFile, SizesAndCountsOutOfTheirRangesAreRefusedNamingTheFileAndTheKey) {
+  const fs::path dir = TempDir("limits");
+  const std::string head = "%YAML:1.0\n---\n";
+  const std::string pose = "poses:\n  - { position_mm: [0, 0, 2000] }\n";
+  struct Case {
+    std::string name, text, expected;
+  };
+  std::string many_poses = head + "poses:\n";
+  for (int i = 0; i <= 100000; ++i) many_poses += "  - { position_mm: [0, 0, 2000] }\n";
+  const std::vector<Case> cases = {
+      {"steps", head + "sweep: { start_mm: [0, 0, 2000], end_mm: [1, 0, 2000], steps: 1000000000 }\n",
+       "key 'sweep.steps' must be in [1, 100000]"},
+      {"steps_fraction", head + "sweep: { start_mm: [0, 0, 2000], end_mm: [1, 0, 2000], steps: 2.5 }\n",
+       "key 'sweep.steps' must be an integer"},
+      {"poses", many_poses, "key 'poses' has more than 100000 entries"},
+      {"bands", head + "model: { num_bands: 1e9 }\n" + pose, "key 'model.num_bands' must be in [1, 1000]"},
+      {"blur", head + "sensor: { blur_sigma_px: 1e6 }\n" + pose,
+       "key 'sensor.blur_sigma_px' must be in [0, 100]"},
+      {"huge", head + "lighting: { ambient: 1e300 }\n" + pose, "key 'lighting.ambient' must be in"},
+      {"seed", head + "seed: -1\n" + pose, "key 'seed' must be in [0, 2147483647]"},
+      {"hex", head + "model: { num_bands: 0x10 }\n" + pose, "line 3: key model: '0x10' is not a decimal integer"},
+      {"wrap", head + "seed: 4294967297\n" + pose, "line 3: key seed: 4294967297 is outside"},
+      {"no_frame", head + "poses:\n  - { position_mm: [100000, 0, 2000] }\n",
+       "key 'poses' gives no frame to render"},
+      {"parse", head + "poses: [ { position_mm: [1, 2 }\n", "parse.yaml(3): "},
+  };
+  for (const Case& c : cases) {
+    const fs::path file = dir / (c.name + ".yaml");
+    const std::string message = LoadError(file, c.text);
+    EXPECT_EQ(message.rfind(file.string() + ": ", 0), 0u) << c.name << ": " << message;
+    EXPECT_NE(message.find(c.expected), std::string::npos) << c.name << ": " << message;
+  }
+  EXPECT_EQ(LoadError(dir / "fine.yaml", head + "model: { num_bands: 1000 }\n" + pose), "");
+}
+
 TEST(LoadScenarioFile, TheCommittedExampleFilesLoad) {
   for (const char* name : {"sweep-horizontal.yaml", "poses-tilted.yaml", "probe-fixed.yaml"}) {
     const Scenario s = LoadScenarioFile(std::string(DROGUE_DATA_DIR) + "/scenarios/" + name);
