@@ -4,6 +4,7 @@ add_executable(drogue
   eval_command.cc
   locate_command.cc
   locate_flags.cc
+  flag_checks.cc
   match_command.cc
   track_command.cc
   calib_command.cc

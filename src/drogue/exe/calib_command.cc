@@ -13,6 +13,7 @@
 #include "drogue/camera/calibration_io.h"
 #include "drogue/camera/chessboard_calibration.h"
 #include "drogue/exe/commands.h"
+#include "drogue/exe/flag_checks.h"
 #include "drogue/util/error.h"
 
 namespace drogue {
@@ -261,9 +262,11 @@ void AddCalibrateCommand(CLI::App& app) {
                   "Inner corners of the board, COLSxROWS (a board of 10x7 squares has 9x6)")
       ->capture_default_str();
   sub->add_option("--square", args->square_mm, "Side of one square, mm (sets the unit of T)")
+      ->check(NumberIn(1e-3, 1e4))
       ->required();
   sub->add_option("--corner-timeout", args->corner_timeout_s,
                   "Longest corner search per image, seconds; the pair is then skipped")
+      ->check(NumberIn(1e-3, 3600))
       ->capture_default_str();
   sub->add_option("--out", args->out_path, "Canonical calibration file to write")->required();
   sub->callback([args] { RunCalibrate(*args); });

@@ -9,6 +9,7 @@
 #include "drogue/dataset/results.h"
 #include "drogue/eval/budget.h"
 #include "drogue/exe/commands.h"
+#include "drogue/exe/flag_checks.h"
 #include "drogue/sim/scenario_file.h"
 #include "drogue/sim/scenario_library.h"
 #include "drogue/util/error.h"
@@ -55,7 +56,9 @@ void AddDiagnoseCommand(CLI::App& app) {
   sub->add_option("--results", args->results_path, "Results JSON lines")->required();
   sub->add_option("--scenario", args->scenario_name, "Named scenario the dataset was rendered from");
   sub->add_option("--scenario-file", args->scenario_file, "Scenario file it was rendered from");
-  sub->add_option("--seed", args->seed, "Seed of the named scenario")->capture_default_str();
+  sub->add_option("--seed", args->seed, "Seed of the named scenario")
+      ->check(SeedFlag())
+      ->capture_default_str();
   sub->callback([args] { RunDiagnose(*args); });
 }
 

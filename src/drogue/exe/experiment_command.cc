@@ -8,6 +8,7 @@
 #include "drogue/center/estimator.h"
 #include "drogue/eval/experiment.h"
 #include "drogue/exe/commands.h"
+#include "drogue/exe/flag_checks.h"
 #include "drogue/util/progress.h"
 
 namespace drogue {
@@ -78,6 +79,7 @@ void AddExperimentCommand(CLI::App& app) {
       ->capture_default_str();
   sub->add_option("--frames-per-group", args->options.frames_per_group,
                   "Frames sampled evenly from each group of 10 scenario frames (1..10)")
+      ->check(IntegerIn(1, 10))
       ->capture_default_str();
   sub->add_option("--suite", args->options.suite,
                   "Scenario: paper (10 groups of horizontal/vertical sweeps at 1850..2150 mm, "
@@ -85,6 +87,7 @@ void AddExperimentCommand(CLI::App& app) {
                   "blur, light changes); any named scenario of `drogue render` works")
       ->capture_default_str();
   sub->add_option("--seed", args->options.seed, "Seed of the scenario's noise and random poses")
+      ->check(SeedFlag())
       ->capture_default_str();
   sub->add_flag("--box-from-groundtruth", args->options.box_from_groundtruth,
                 "Give stages 2-3 a box around the ground-truth drogue instead of running stage 1 "

@@ -1,6 +1,7 @@
 // `drogue locate`: the center of the drogue in one stereo pair, in a given box or found by
 // stage 1.
 #include <cstdio>
+#include <limits>
 #include <memory>
 #include <string>
 
@@ -9,6 +10,7 @@
 #include "drogue/dataset/dataset.h"
 #include "drogue/dataset/results.h"
 #include "drogue/exe/commands.h"
+#include "drogue/exe/flag_checks.h"
 #include "drogue/exe/locate_flags.h"
 #include "drogue/pipeline/box_source.h"
 #include "drogue/pipeline/debug_images.h"
@@ -21,6 +23,7 @@ namespace {
 
 struct LocateArgs {
   std::string calib, left, right, box, debug_dir;
+  bool box_given = false;  // --box was given (an empty box is an error, not "no box")
   int frame = 0;
   LocateFlags flags;
 };
@@ -34,7 +37,7 @@ void RunLocate(const LocateArgs& args) {
   CheckInput(left.size() == right.size(), args.right + ": size differs from " + args.left);
   const Locator locator(args.flags.ToOptions(), rig);
   LocatedFrame located;
-  if (args.box.empty()) {
+  if (!args.box_given) {
     // No box: stage 1 as on the first frame of `drogue track` (verified detection).
     located = StageOne(StageOneOptions{}).Locate(locator, {args.frame, left, right, ""});
   } else {
@@ -59,15 +62,20 @@ void AddLocateCommand(CLI::App& app) {
   cmd->add_option("--calib", args->calib, "Calibration file (canonical YAML)")->required();
   cmd->add_option("--left", args->left, "Left image")->required();
   cmd->add_option("--right", args->right, "Right image")->required();
-  cmd->add_option("--box", args->box,
+  CLI::Option* box = cmd->add_option("--box", args->box,
                   "Box around the drogue in the raw left image: x,y,w,h (px); without it stage 1 "
                   "(verified detection) finds the drogue");
-  cmd->add_option("--frame", args->frame, "Frame number written in the result")->capture_default_str();
+  cmd->add_option("--frame", args->frame, "Frame number written in the result")
+      ->check(IntegerIn(0, std::numeric_limits<int>::max()))
+      ->capture_default_str();
   cmd->add_option("--debug", args->debug_dir,
                   "Write pictures of the stages into this directory (ROI pair, matches, depth "
                   "map, midline profiles)");
   args->flags.Add(*cmd);
-  cmd->callback([args] { RunLocate(*args); });
+  cmd->callback([args, box] {
+    args->box_given = box->count() > 0;
+    RunLocate(*args);
+  });
 }
 
 }  // namespace drogue

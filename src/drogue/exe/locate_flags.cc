@@ -3,18 +3,30 @@
 #include <cmath>
 #include <sstream>
 
+#include "drogue/exe/flag_checks.h"
 #include "drogue/util/error.h"
+#include "drogue/util/parse_number.h"
 
 namespace drogue {
+namespace {
+
+// Upper limits of the flags: far beyond any useful value, low enough to keep a run bounded.
+constexpr long long kMaxFeatures = 1000000;
+constexpr double kMaxDepthMm = 1e6;
+constexpr long long kMaxGridFactor = 64;
+
+}  // namespace
 
 void LocateFlags::Add(CLI::App& cmd) {
   std::string methods;
   for (const std::string& name : CenterMethodNames()) methods += (methods.empty() ? "" : ", ") + name;
   cmd.add_option("--method", options.method, "Center method: " + methods)->capture_default_str();
   cmd.add_option("--features", options.match.num_features, "ORB features per ROI")
+      ->check(IntegerIn(1, kMaxFeatures))
       ->capture_default_str();
   cmd.add_option("--fast-threshold", options.match.fast_threshold,
                  "FAST corner threshold of the ORB keypoints, gray levels")
+      ->check(IntegerIn(1, 254))
       ->capture_default_str();
   cmd.add_option_function<std::string>(
          "--threshold",
@@ -27,25 +39,30 @@ void LocateFlags::Add(CLI::App& cmd) {
            } else {
              options.segmentation.threshold = T::kGiven;
              try {
-               options.segmentation.given_threshold = std::stod(t);
-             } catch (const std::exception&) {
-               throw InputError("--threshold '" + t + "': expected otsu, none or a gray level");
+               options.segmentation.given_threshold = ParseDouble(t, "--threshold", 0, 255);
+             } catch (const InputError&) {
+               throw InputError("--threshold '" + t + "': expected otsu, none or a gray level 0..255");
              }
            }
          },
          "Segmentation threshold t of the ring cone: otsu (default), none, or a gray level");
   cmd.add_option("--min-depth", options.roi.min_depth_mm, "Nearest drogue depth searched, mm")
+      ->check(NumberIn(1, kMaxDepthMm))
       ->capture_default_str();
   cmd.add_option("--max-depth", options.roi.max_depth_mm, "Farthest drogue depth searched, mm")
+      ->check(NumberIn(1, kMaxDepthMm))
       ->capture_default_str();
   cmd.add_option("--grid", options.depth.grid_factor,
                  "Pixels per depth-map cell (the paper's eq. 2 factor)")
+      ->check(IntegerIn(1, kMaxGridFactor))
       ->capture_default_str();
   cmd.add_flag("!--no-compensation", options.compensate,
                "Use the box as it is (no expansion by resize_scale x grid)");
 }
 
 LocateOptions LocateFlags::ToOptions() const {
+  CheckInput(options.roi.max_depth_mm > options.roi.min_depth_mm,
+             "--max-depth must exceed --min-depth");
   options.Check();
   return options;
 }

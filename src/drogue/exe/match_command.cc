@@ -7,8 +7,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include "drogue/camera/stereo_rig.h"
 #include "drogue/dataset/image_io.h"
 #include "drogue/exe/commands.h"
+#include "drogue/exe/flag_checks.h"
 #include "drogue/match/feature_match.h"
 #include "drogue/match/rectified_filter.h"
 #include "drogue/util/error.h"
@@ -36,6 +38,8 @@ void PrintMatches(const std::vector<PointMatch>& matches) {
 void RunMatch(MatchArgs args) {
   args.match.use_gms = !args.no_gms;
   if (args.rectified) args.match.row_band_px = args.filter.max_row_difference_px;
+  CheckInput(args.filter.max_disparity_px >= args.filter.min_disparity_px,
+             "--max-disparity must be >= --min-disparity");
   args.match.Check();
   args.filter.Check();
   const cv::Mat image1 = ReadGrayImage(args.image1_path);
@@ -83,16 +87,20 @@ void AddMatchCommand(CLI::App& app) {
                 "Treat the images as a rectified stereo pair (row band, disparity range, "
                 "sub-pixel disparity)");
   sub->add_option("--features", args->match.num_features, "Most ORB keypoints per image")
+      ->check(IntegerIn(1, 1000000))
       ->capture_default_str();
   sub->add_flag("--no-gms", args->no_gms, "Keep every nearest-neighbour match (no GMS)");
   sub->add_option("--min-disparity", args->filter.min_disparity_px,
                   "Smallest disparity x1 - x2 kept with --rectified, px")
+      ->check(NumberIn(0, kMaxImageSidePx))
       ->capture_default_str();
   sub->add_option("--max-disparity", args->filter.max_disparity_px,
                   "Largest disparity x1 - x2 kept with --rectified, px")
+      ->check(NumberIn(0, kMaxImageSidePx))
       ->capture_default_str();
   sub->add_option("--row-tolerance", args->filter.max_row_difference_px,
                   "Largest |y1 - y2| with --rectified, px")
+      ->check(NumberIn(0, kMaxImageSidePx))
       ->capture_default_str();
   sub->callback([args] { RunMatch(*args); });
 }

@@ -10,6 +10,7 @@
 #include "drogue/camera/calibration_io.h"
 #include "drogue/dataset/dataset.h"
 #include "drogue/exe/commands.h"
+#include "drogue/exe/flag_checks.h"
 #include "drogue/sim/scenario_file.h"
 #include "drogue/sim/scenario_library.h"
 #include "drogue/util/error.h"
@@ -54,7 +55,9 @@ void RunRender(const RenderArgs& args) {
                                  args.calib.empty() ? PaperRig() : ReadStereoRig(args.calib));
   }
   const int num_frames = static_cast<int>(scenario.frames.size());
-  CheckInput(num_frames > 0, "scenario " + scenario.name + " has no frame to render");
+  CheckInput(num_frames > 0, (args.calib.empty() ? "--scenario " + args.scenario : "--calib " + args.calib) +
+                                 ": no frame of scenario " + scenario.name +
+                                 " puts the drogue inside both images");
 
   DatasetWriter writer(args.out, scenario.rig);
   Progress progress("render " + scenario.name, num_frames);
@@ -117,7 +120,8 @@ void AddRenderCommand(CLI::App& app) {
                   "paper's rig (or the scenario file's)");
   auto* seed = cmd->add_option("--seed", args->seed,
                                "Seed of the noise and of random scenario choices (default 1; a "
-                               "scenario file's own seed otherwise)");
+                               "scenario file's own seed otherwise)")
+                   ->check(SeedFlag());
   cmd->footer(
       "Named scenarios (offsets from the rig axis, distance = rim plane z in mm):\n"
       "  smoke             2 frames near 2000 mm\n"

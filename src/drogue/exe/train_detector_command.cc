@@ -13,6 +13,7 @@
 #include "drogue/detect/detector.h"
 #include "drogue/training/detector_training.h"
 #include "drogue/exe/commands.h"
+#include "drogue/exe/flag_checks.h"
 #include "drogue/sim/renderer.h"
 #include "drogue/sim/scenario_library.h"
 #include "drogue/track/tracker.h"
@@ -153,6 +154,7 @@ void AddTrainDetectorCommand(CLI::App& app) {
       "tracking per 1936x1456 frame. Prints one JSON object.");
   cmd->add_option("--out", args->out, "Where to write the model (.yaml or .yaml.gz)");
   cmd->add_option("--seed", args->training.seed, "Seed of every random draw of the training")
+      ->check(SeedFlag())
       ->capture_default_str();
   cmd->add_option("--positives", args->training.positive_renders,
                   "Training renders with the drogue")->capture_default_str();
@@ -167,6 +169,7 @@ void AddTrainDetectorCommand(CLI::App& app) {
   cmd->add_option("--model", args->model, "Model to evaluate with --evaluate-only");
   cmd->add_flag("--no-evaluate", args->no_evaluate, "Train only");
   cmd->add_option("--eval-seed", args->evaluation.seed, "Seed of the held-out renders")
+      ->check(SeedFlag())
       ->capture_default_str();
   cmd->add_option("--eval-positives", args->evaluation.positive_renders,
                   "Held-out renders with the drogue")->capture_default_str();
