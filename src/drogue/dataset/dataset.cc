@@ -95,6 +95,10 @@ Dataset Dataset::Open(const std::string& dir) {
   Dataset dataset;
   dataset.dir_ = dir;
   dataset.rig_ = ReadStereoRig(calib);
+  for (const char* side : {"left", "right"}) {
+    const fs::path folder = fs::path(dir) / side;
+    CheckInput(fs::is_directory(folder), folder.string() + ": no such folder of the dataset");
+  }
   const std::set<int> left = FrameIdsIn(fs::path(dir) / "left");
   const std::set<int> right = FrameIdsIn(fs::path(dir) / "right");
   std::set<int> ids = left;

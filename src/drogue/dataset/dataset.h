@@ -40,8 +40,9 @@ class DatasetWriter {
 // Reads a dataset.
 class Dataset {
  public:
-  // Throws InputError for a missing directory or calib.yaml, a bad calibration or a bad
-  // groundtruth.csv. Frames missing on one side are not errors here (see Load).
+  // Throws InputError for a missing directory, calib.yaml, left/ or right/, a bad
+  // calibration or a bad groundtruth.csv. Frames missing on one side are not errors here
+  // (see Load).
   static Dataset Open(const std::string& dir);
 
   struct Frame {

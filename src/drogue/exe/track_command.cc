@@ -1,5 +1,6 @@
 // `drogue track`: the pipeline over a stream of stereo frames, one JSON line per frame.
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 #include <string>
 
@@ -51,6 +52,9 @@ void RunTrack(TrackArgs& args) {
   std::unique_ptr<BoxSource> boxes;
   if (args.box_from_groundtruth) {
     CheckInput(dataset.has_value(), "track: --box-from-groundtruth needs a dataset directory");
+    CheckInput(!dataset->ground_truth().empty(),
+               (std::filesystem::path(args.dir) / "groundtruth.csv").string() +
+                   ": --box-from-groundtruth needs this file with at least one row");
     boxes = std::make_unique<GroundTruthBoxSource>(*dataset);
   } else {
     boxes = std::make_unique<StageOne>(StageOneOptions{});
