@@ -43,3 +43,12 @@ if(TARGET test_e2e_locate_cli)
   add_dependencies(test_e2e_locate_cli drogue)
   target_compile_definitions(test_e2e_locate_cli PRIVATE DROGUE_EXE="$<TARGET_FILE:drogue>")
 endif()
+
+# Hostile numbers and sizes (issue 14, part B): strict numbers in every file format and flag,
+# size and count limits of scenario files, datasets missing what a command needs (exit 2).
+drogue_add_test(e2e hostile_numbers SRCS hostile_numbers_test.cc DEPS drogue_dataset)
+if(TARGET test_e2e_hostile_numbers)
+  add_dependencies(test_e2e_hostile_numbers drogue)
+  target_compile_definitions(test_e2e_hostile_numbers PRIVATE DROGUE_EXE="$<TARGET_FILE:drogue>"
+    DROGUE_CAMERA_TESTDATA_DIR="${PROJECT_SOURCE_DIR}/src/drogue/camera/testdata")
+endif()
