@@ -15,6 +15,9 @@ constexpr const char* kHeader = "frame,u,v,X,Y,Z,ax,ay,az";
 constexpr const char* kColumns[9] = {"frame", "u", "v", "X", "Y", "Z", "ax", "ay", "az"};
 // The axis is written with 9 decimals, so a unit axis reads back well within this.
 constexpr double kAxisNormTolerance = 1e-6;
+// The largest magnitude of a value (px, mm), as for results (results.h): far beyond any real
+// one, and small enough that the metrics' sums of squares stay finite.
+constexpr double kMaxMagnitude = 1e9;
 }  // namespace
 
 void WriteGroundTruth(const std::vector<GroundTruthRow>& rows, const std::string& path) {
@@ -49,7 +52,9 @@ std::vector<GroundTruthRow> ReadGroundTruth(const std::string& path) {
     CheckInput(fields.size() == 9, where + "expected 9 fields, found " +
                                        std::to_string(fields.size()));
     double values[9];
-    for (int i = 0; i < 9; ++i) values[i] = ParseDouble(fields[i], where + kColumns[i]);
+    for (int i = 0; i < 9; ++i) {
+      values[i] = ParseDouble(fields[i], where + kColumns[i], -kMaxMagnitude, kMaxMagnitude);
+    }
     const cv::Vec3d axis(values[6], values[7], values[8]);
     CheckInput(std::abs(cv::norm(axis) - 1) <= kAxisNormTolerance,
                where + "axis (ax,ay,az) must be a unit vector");

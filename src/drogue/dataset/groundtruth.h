@@ -24,8 +24,8 @@ void WriteGroundTruth(const std::vector<GroundTruthRow>& rows, const std::string
 
 // Reads the file (blank lines skipped, CRLF line ends accepted); throws InputError naming
 // the file, line and column for a wrong header, a line with the wrong number of fields, a
-// field that is not a finite decimal number (ParseDouble), a frame that is not an integer in
-// 0..INT_MAX, or an axis that is not a unit vector (within 1e-6).
+// field that is not a decimal number of magnitude <= 1e9 (ParseDouble), a frame that is not
+// an integer in 0..INT_MAX, or an axis that is not a unit vector (within 1e-6).
 std::vector<GroundTruthRow> ReadGroundTruth(const std::string& path);
 
 }  // namespace drogue

@@ -100,6 +100,7 @@ TEST(GroundTruth, BadFilesThrowInputErrorNamingTheFileAndLine) {
       {"hex", header + "0,0x4c2,2,3,4,5,0,0,1\n", "line 2: u: '0x4c2' is not a number"},
       {"finite", header + "0,1,nan,3,4,5,0,0,1\n", "line 2: v: 'nan' is not a finite number"},
       {"overflow", header + "0,1,1e999,3,4,5,0,0,1\n", "line 2: v: '1e999' is not a finite"},
+      {"huge", header + "0,1e300,2,3,4,5,0,0,1\n", "line 2: u: 1e300 is outside [-1000000000,"},
       {"frame", header + "1.5,1,2,3,4,5,0,0,1\n", "line 2: frame: '1.5' is not an integer"},
       {"negative", header + "-1,1,2,3,4,5,0,0,1\n", "line 2: frame: -1 is outside"},
       {"wrap", header + "4294967296,1,2,3,4,5,0,0,1\n", "line 2: frame: 4294967296 is outside"},
