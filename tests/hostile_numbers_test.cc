@@ -145,11 +145,8 @@ TEST_F(HostileNumbers, ScenarioSizesAndCountsBeyondTheirLimitsAreRefusedNamingTh
 
 // Class: numeric and empty flags.
 TEST_F(HostileNumbers, FlagsOutOfRangeOrEmptyAreRefusedNamingTheFlag) {
-  const CommandRun seed = RunDrogue("render --scenario smoke --seed -1 --out " + (dir_ / "o").string());
-  EXPECT_EQ(seed.exit_code, 2) << seed.err;
-  EXPECT_NE(seed.err.find("--seed: expected an integer in [0, 9223372036854775807], got '-1'"),
-            std::string::npos)
-      << seed.err;
+  ExpectOneErrorLine(RunDrogue("render --scenario smoke --seed -1 --out " + (dir_ / "o").string()),
+                     {"--seed: expected an integer in [0, 9223372036854775807], got '-1'"});
   EXPECT_FALSE(fs::exists(dir_ / "o"));
 
   const std::string data = Dataset({"left", "right"});
@@ -158,10 +155,7 @@ TEST_F(HostileNumbers, FlagsOutOfRangeOrEmptyAreRefusedNamingTheFlag) {
                            " --right " + drogue::FramePath(data, "right", 0);
   ExpectOneErrorLine(RunDrogue("locate" + pair + " --box ''"), {"--box '': expected x,y,w,h"});
   const CommandRun features = RunDrogue("locate" + pair + " --box 1,1,40,40 --features 0");
-  EXPECT_EQ(features.exit_code, 2) << features.err;
-  EXPECT_NE(features.err.find("--features: expected an integer in [1, 1000000], got '0'"),
-            std::string::npos)
-      << features.err;
+  ExpectOneErrorLine(features, {"--features: expected an integer in [1, 1000000], got '0'"});
   EXPECT_EQ(features.err.find("FeatureMatchOptions"), std::string::npos) << features.err;
   ExpectOneErrorLine(RunDrogue("locate" + pair + " --box 1,1,40,40 --min-depth 3000 --max-depth 2000"),
                      {"--max-depth must exceed --min-depth"});
