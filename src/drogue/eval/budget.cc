@@ -7,6 +7,7 @@
 #include <set>
 
 #include "drogue/center/paper_center.h"
+#include "drogue/eval/metrics.h"
 #include "drogue/eval/plot.h"
 #include "drogue/pipeline/locator.h"
 
@@ -108,6 +109,133 @@ std::string Pair(const AxisRms& rms, const char* format = "%.2f") {
   return Cell(rms.horizontal_px, format) + " / " + Cell(rms.vertical_px, format);
 }
 
+// One method's running sums over its frames.
+struct BudgetSums {
+  StageBudget b;
+  std::vector<int> label_counts = std::vector<int>(kNumSurfaceLabels, 0);
+  int points = 0, inliers = 0;
+  MeanSum coverage[2];
+  RmsSum s2_outer[2], s2_inner[2], s3_outer[2], s3_inner[2], eq2_true[2], found[2];
+};
+
+// What scoring a frame needs besides the frame: the method's locator and its settings.
+struct BudgetContext {
+  const Locator& locator;
+  const StereoRig& rig;
+  PaperCenterOptions::Weighting weighting;
+  int band_cells = 0;
+  bool stage3 = true;
+};
+
+// Matching: every kept point's surface and whether its disparity is an inlier.
+void ScoreMatches(const BudgetContext& c, const DrogueModel& model, const DroguePose& pose,
+                  const DepthMapResult& depth, BudgetSums& sums) {
+  sums.b.matches_per_frame += depth.num_matches;
+  for (const StereoPoint& p : depth.points) {
+    const PixelTruth t =
+        TruthAtRectifiedLeftPx(c.locator.rectification(), model, pose, p.left_rectified_px);
+    ++sums.label_counts[static_cast<int>(t.label)];
+    ++sums.points;
+    sums.inliers += t.label != SurfaceLabel::kBackground &&
+                    std::abs(p.disparity_px - t.disparity_px) <= kInlierDisparityPx;
+  }
+}
+
+// The formula's own error (eq. 2 on the true edges through the true center) and the error of
+// the center found.
+void ScoreCenters(const BudgetContext& c, const DrogueModel& model, const DroguePose& pose,
+                  const GroundTruthRow& truth, const LocateResult& located, BudgetSums& sums) {
+  const Rectification& rect = c.locator.rectification();
+  const cv::Point2d center_true = TrueCenterRectifiedPx(rect, model, pose);
+  const auto true_h = TrueRingEdgesPx(rect, model, pose, MidlineAxis::kHorizontal, center_true.y);
+  const auto true_v = TrueRingEdgesPx(rect, model, pose, MidlineAxis::kVertical, center_true.x);
+  if (true_h && true_v) {
+    const cv::Point2d eq2_rect(WeightedCenter(c.weighting, ToRingEdges(*true_h), 0, 1),
+                               WeightedCenter(c.weighting, ToRingEdges(*true_v), 0, 1));
+    const cv::Point2d error =
+        RectifiedToRaw(c.rig, rect, Camera::kLeft, {eq2_rect})[0] - truth.center_px;
+    sums.eq2_true[0].Add(error.x);
+    sums.eq2_true[1].Add(error.y);
+  }
+  if (located.success) {
+    const cv::Point2d error = located.center.center_px - truth.center_px;
+    sums.found[0].Add(error.x);
+    sums.found[1].Add(error.y);
+  } else {
+    ++sums.b.lost;
+  }
+}
+
+// Wall coverage and the ring edges of stage 2 (the depth map's middle row and column) and
+// stage 3 (the ROI's midlines) against the truth on the same lines.
+void ScoreEdges(const BudgetContext& c, const DrogueModel& model, const DroguePose& pose,
+                const LocateResult& located, BudgetSums& sums) {
+  const Rectification& rect = c.locator.rectification();
+  const DepthMapResult& depth = located.depth;
+  const cv::Point2d origin(depth.origin_px);
+  const double g = depth.grid_factor;
+  const double cell_center = (g - 1) / 2.0;
+  bool stage2_ok = true;
+  for (int a = 0; a < 2; ++a) {
+    const MidlineAxis axis = a == 0 ? MidlineAxis::kHorizontal : MidlineAxis::kVertical;
+    if (const auto coverage = WallCoverage(depth, rect, model, pose, axis, c.band_cells)) {
+      sums.coverage[a].sum += *coverage;
+      ++sums.coverage[a].count;
+    }
+    const MidlineFit& line = Midline(located.center, axis);
+    if (!line.fit.success) {
+      stage2_ok = false;
+      continue;
+    }
+    const double o = a == 0 ? origin.x : origin.y;
+    const int middle = a == 0 ? depth.depth_mm.rows / 2 : depth.depth_mm.cols / 2;
+    const auto t = TrueRingEdgesPx(rect, model, pose, axis,
+                                   (a == 0 ? origin.y : origin.x) + middle * g + cell_center);
+    if (!t) continue;
+    const RingEdges& e = line.edges_cells;
+    AddEdgeErrors({o + e.e1 * g, o + e.e2 * g, o + e.e3 * g, o + e.e4 * g}, *t,
+                  sums.s2_outer[a], sums.s2_inner[a]);
+  }
+  if (stage2_ok) ++sums.b.stage2_frames;
+  if (!c.stage3 || !located.success) return;
+  ++sums.b.stage3_frames;
+  const cv::Size window = located.roi.left.size();
+  const cv::Point2d roi_middle = origin + 0.5 * cv::Point2d(window.width - 1, window.height - 1);
+  for (int a = 0; a < 2; ++a) {
+    const MidlineAxis axis = a == 0 ? MidlineAxis::kHorizontal : MidlineAxis::kVertical;
+    const auto t =
+        TrueRingEdgesPx(rect, model, pose, axis, a == 0 ? roi_middle.y : roi_middle.x);
+    if (!t) continue;
+    const double o = a == 0 ? origin.x : origin.y;
+    const RingEdges& e = Midline(located.center, axis).edges_px;
+    AddEdgeErrors({o + e.e1, o + e.e2, o + e.e3, o + e.e4}, *t, sums.s3_outer[a],
+                  sums.s3_inner[a]);
+  }
+}
+
+// The budget from its sums: means per frame, shares, RMS.
+StageBudget Finish(BudgetSums& sums) {
+  StageBudget b = sums.b;
+  if (b.frames > 0) {
+    b.matches_per_frame /= b.frames;
+    b.points_per_frame = static_cast<double>(sums.points) / b.frames;
+  }
+  if (sums.points > 0) {
+    b.inlier_rate = static_cast<double>(sums.inliers) / sums.points;
+    for (int l = 0; l < kNumSurfaceLabels; ++l) {
+      b.label_share[l] = static_cast<double>(sums.label_counts[l]) / sums.points;
+    }
+  }
+  b.wall_coverage = {sums.coverage[0].Mean(), sums.coverage[1].Mean()};
+  b.stage2_outer = {sums.s2_outer[0].Rms(), sums.s2_outer[1].Rms()};
+  b.stage2_inner = {sums.s2_inner[0].Rms(), sums.s2_inner[1].Rms()};
+  b.stage3_outer = {sums.s3_outer[0].Rms(), sums.s3_outer[1].Rms()};
+  b.stage3_inner = {sums.s3_inner[0].Rms(), sums.s3_inner[1].Rms()};
+  b.eq2_true_edges = {sums.eq2_true[0].Rms(), sums.eq2_true[1].Rms()};
+  b.found = {sums.found[0].Rms(), sums.found[1].Rms()};
+  return b;
+}
+
 }  // namespace
 
 std::vector<StageBudget> ComputeStageBudget(const Scenario& scenario, const Dataset& dataset,
@@ -122,16 +250,10 @@ std::vector<StageBudget> ComputeStageBudget(const Scenario& scenario, const Data
     locate.method = method;
     locate.compensate = false;
     const Locator locator(locate, dataset.rig());
-    const Rectification& rect = locator.rectification();
-    const PaperCenterOptions::Weighting weighting = WeightingOf(method);
-    const int band_cells = locate.center.paper.band_cells;
-    const bool stage3 = method != "paper-eq2";
-    StageBudget b;
-    b.method = method;
-    std::vector<int> label_counts(kNumSurfaceLabels, 0);
-    int points = 0, inliers = 0;
-    MeanSum coverage[2];
-    RmsSum s2_outer[2], s2_inner[2], s3_outer[2], s3_inner[2], eq2_true[2], found[2];
+    const BudgetContext context{locator, dataset.rig(), WeightingOf(method),
+                                locate.center.paper.band_cells, method != "paper-eq2"};
+    BudgetSums sums;
+    sums.b.method = method;
     std::set<int> seen;
     for (const FrameResult& r : results) {
       if (r.method != method || !r.box_px || !seen.insert(r.frame).second) continue;
@@ -142,100 +264,13 @@ std::vector<StageBudget> ComputeStageBudget(const Scenario& scenario, const Data
       const Dataset::Frame frame = dataset.Load(r.frame);
       if (!frame.error.empty()) continue;
       const DroguePose& pose = scenario.frames[r.frame].pose;
-      const DrogueModel& model = scenario.model;
       const LocateResult located = locator.Locate(frame.left, frame.right, *r.box_px);
-      ++b.frames;
-      const DepthMapResult& depth = located.depth;
-      b.matches_per_frame += depth.num_matches;
-      for (const StereoPoint& p : depth.points) {
-        const PixelTruth t = TruthAtRectifiedLeftPx(rect, model, pose, p.left_rectified_px);
-        ++label_counts[static_cast<int>(t.label)];
-        ++points;
-        inliers += t.label != SurfaceLabel::kBackground &&
-                   std::abs(p.disparity_px - t.disparity_px) <= kInlierDisparityPx;
-      }
-      // The formula's own error: eq. 2 on the true edges through the true center.
-      const cv::Point2d center_true = TrueCenterRectifiedPx(rect, model, pose);
-      const auto true_h =
-          TrueRingEdgesPx(rect, model, pose, MidlineAxis::kHorizontal, center_true.y);
-      const auto true_v =
-          TrueRingEdgesPx(rect, model, pose, MidlineAxis::kVertical, center_true.x);
-      if (true_h && true_v) {
-        const cv::Point2d eq2_rect(WeightedCenter(weighting, ToRingEdges(*true_h), 0, 1),
-                                   WeightedCenter(weighting, ToRingEdges(*true_v), 0, 1));
-        const cv::Point2d error =
-            RectifiedToRaw(dataset.rig(), rect, Camera::kLeft, {eq2_rect})[0] -
-            truth->second.center_px;
-        eq2_true[0].Add(error.x);
-        eq2_true[1].Add(error.y);
-      }
-      if (located.success) {
-        const cv::Point2d error = located.center.center_px - truth->second.center_px;
-        found[0].Add(error.x);
-        found[1].Add(error.y);
-      } else {
-        ++b.lost;
-      }
-      if (!depth.success) continue;
-      const cv::Point2d origin(depth.origin_px);
-      const double g = depth.grid_factor;
-      const double cell_center = (g - 1) / 2.0;
-      // Stage 2: edges on the depth map's middle row and column.
-      bool stage2_ok = true;
-      for (int a = 0; a < 2; ++a) {
-        const MidlineAxis axis = a == 0 ? MidlineAxis::kHorizontal : MidlineAxis::kVertical;
-        if (const auto c = WallCoverage(depth, rect, model, pose, axis, band_cells)) {
-          coverage[a].sum += *c;
-          ++coverage[a].count;
-        }
-        const MidlineFit& line = Midline(located.center, axis);
-        if (!line.fit.success) {
-          stage2_ok = false;
-          continue;
-        }
-        const double o = a == 0 ? origin.x : origin.y;
-        const int middle = a == 0 ? depth.depth_mm.rows / 2 : depth.depth_mm.cols / 2;
-        const auto t = TrueRingEdgesPx(rect, model, pose, axis,
-                                       (a == 0 ? origin.y : origin.x) + middle * g + cell_center);
-        if (!t) continue;
-        const RingEdges& e = line.edges_cells;
-        AddEdgeErrors({o + e.e1 * g, o + e.e2 * g, o + e.e3 * g, o + e.e4 * g}, *t, s2_outer[a],
-                      s2_inner[a]);
-      }
-      if (stage2_ok) ++b.stage2_frames;
-      if (!stage3 || !located.success) continue;
-      ++b.stage3_frames;
-      const cv::Size window = located.roi.left.size();
-      const cv::Point2d roi_middle =
-          origin + 0.5 * cv::Point2d(window.width - 1, window.height - 1);
-      for (int a = 0; a < 2; ++a) {
-        const MidlineAxis axis = a == 0 ? MidlineAxis::kHorizontal : MidlineAxis::kVertical;
-        const auto t = TrueRingEdgesPx(rect, model, pose, axis,
-                                       a == 0 ? roi_middle.y : roi_middle.x);
-        if (!t) continue;
-        const double o = a == 0 ? origin.x : origin.y;
-        const RingEdges& e = Midline(located.center, axis).edges_px;
-        AddEdgeErrors({o + e.e1, o + e.e2, o + e.e3, o + e.e4}, *t, s3_outer[a], s3_inner[a]);
-      }
+      ++sums.b.frames;
+      ScoreMatches(context, scenario.model, pose, located.depth, sums);
+      ScoreCenters(context, scenario.model, pose, truth->second, located, sums);
+      if (located.depth.success) ScoreEdges(context, scenario.model, pose, located, sums);
     }
-    if (b.frames > 0) {
-      b.matches_per_frame /= b.frames;
-      b.points_per_frame = static_cast<double>(points) / b.frames;
-    }
-    if (points > 0) {
-      b.inlier_rate = static_cast<double>(inliers) / points;
-      for (int l = 0; l < kNumSurfaceLabels; ++l) {
-        b.label_share[l] = static_cast<double>(label_counts[l]) / points;
-      }
-    }
-    b.wall_coverage = {coverage[0].Mean(), coverage[1].Mean()};
-    b.stage2_outer = {s2_outer[0].Rms(), s2_outer[1].Rms()};
-    b.stage2_inner = {s2_inner[0].Rms(), s2_inner[1].Rms()};
-    b.stage3_outer = {s3_outer[0].Rms(), s3_outer[1].Rms()};
-    b.stage3_inner = {s3_inner[0].Rms(), s3_inner[1].Rms()};
-    b.eq2_true_edges = {eq2_true[0].Rms(), eq2_true[1].Rms()};
-    b.found = {found[0].Rms(), found[1].Rms()};
-    budget.push_back(b);
+    budget.push_back(Finish(sums));
   }
   return budget;
 }
@@ -266,29 +301,15 @@ std::string FormatStageBudgetTable(const std::vector<StageBudget>& budget) {
                      Pair(b.stage3_inner), Pair(b.eq2_true_edges), Pair(b.found),
                      std::to_string(b.lost)});
   }
-  auto format = [](const std::vector<std::vector<std::string>>& rows) {
-    std::vector<std::size_t> widths(rows[0].size(), 0);
-    for (const auto& row : rows) {
-      for (std::size_t c = 0; c < row.size(); ++c) widths[c] = std::max(widths[c], row[c].size());
-    }
-    std::string text;
-    for (const auto& row : rows) {
-      for (std::size_t c = 0; c < row.size(); ++c) {
-        const std::string pad(widths[c] - row[c].size(), ' ');
-        text += c == 0 ? row[c] + pad : "  " + pad + row[c];
-      }
-      text += "\n";
-    }
-    return text;
-  };
+
   return "Stage budget, matching and depth map (matches and kept points per frame; inliers: "
          "disparity within 0.5 px of the truth; share of kept points per surface; wall "
          "coverage of the midline bands)\n" +
-         format(matching) +
+         FormatRows(matching) +
          "Stage budget, ring edges and eq. 2 (RMS px: edges against the truth on the same "
          "line, s2 = stage 2, s3 = stage 3; eq. 2 on the true edges through the true center; "
          "the center found)\n" +
-         format(edges);
+         FormatRows(edges);
 }
 
 std::vector<std::string> PlotMidlinesAgainstTruth(const Scenario& scenario, const Dataset& dataset,

@@ -72,24 +72,6 @@ std::string Cell(const std::optional<double>& value, const char* format = "%.4f"
   return text;
 }
 
-// Left-aligned first column, right-aligned others.
-std::string FormatRows(const std::vector<std::vector<std::string>>& rows) {
-  std::vector<std::size_t> widths;
-  for (const auto& row : rows) {
-    widths.resize(std::max(widths.size(), row.size()), 0);
-    for (std::size_t c = 0; c < row.size(); ++c) widths[c] = std::max(widths[c], row[c].size());
-  }
-  std::string text;
-  for (const auto& row : rows) {
-    for (std::size_t c = 0; c < row.size(); ++c) {
-      const std::string pad(widths[c] - row[c].size(), ' ');
-      text += c == 0 ? row[c] + pad : "  " + pad + row[c];
-    }
-    text += "\n";
-  }
-  return text;
-}
-
 // Per method: of the frames whose drogue lies wholly inside both images and whose result
 // carries a box, how many boxes (the compensated ROI) contain the whole projected outline
 // (section 3.2: compensation is there so that the ROI covers the drogue). {covered, frames}.

@@ -122,6 +122,10 @@ EvalReport Evaluate(const std::vector<GroundTruthRow>& ground_truth,
 // lines themselves are in the JSON (and the CLI lists them on stderr).
 std::string FormatTable(const EvalReport& report);
 
+// A text table of `rows` (the first the header): the first column left-aligned, the others
+// right-aligned, two spaces apart, one line a row.
+std::string FormatRows(const std::vector<std::vector<std::string>>& rows);
+
 // The same as one JSON object; absent figures are null.
 nlohmann::json ToJson(const EvalReport& report);
 
