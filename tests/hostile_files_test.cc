@@ -86,16 +86,8 @@ class HostileFiles : public ::testing::Test {
     root_ = fs::temp_directory_path() / ("drogue_hostile_files_test_" + std::to_string(getpid()));
     fs::remove_all(root_);
     fs::create_directories(root_);
-    drogue::StereoRig rig = drogue::PaperRig();
-    const double scale = 480.0 / rig.image_size.width;
-    rig.image_size = cv::Size(480, 360);
-    for (cv::Matx33d* K : {&rig.K1, &rig.K2}) {
-      (*K)(0, 0) *= scale;
-      (*K)(1, 1) *= scale;
-      (*K)(0, 2) = (rig.image_size.width - 1) / 2.0;
-      (*K)(1, 2) = (rig.image_size.height - 1) / 2.0;
-    }
-    drogue::WriteStereoRig(rig, (root_ / "small.yaml").string());
+    drogue::WriteStereoRig(drogue::SmallPaperRig(cv::Size(480, 360)),
+                           (root_ / "small.yaml").string());
     const CommandRun render = RunDrogue("render --scenario smoke --calib " +
                                         (root_ / "small.yaml").string() + " --out " +
                                         dataset().string());

@@ -28,16 +28,7 @@ fs::path FreshDir(const std::string& name) {
 
 // The paper's rig scaled down to 480x360, so the test renders fast.
 std::string WriteSmallRig(const fs::path& path) {
-  drogue::StereoRig rig = drogue::PaperRig();
-  const double scale = 480.0 / rig.image_size.width;
-  rig.image_size = cv::Size(480, 360);
-  for (cv::Matx33d* K : {&rig.K1, &rig.K2}) {
-    (*K)(0, 0) *= scale;
-    (*K)(1, 1) *= scale;
-    (*K)(0, 2) = (rig.image_size.width - 1) / 2.0;
-    (*K)(1, 2) = (rig.image_size.height - 1) / 2.0;
-  }
-  drogue::WriteStereoRig(rig, path.string());
+  drogue::WriteStereoRig(drogue::SmallPaperRig(cv::Size(480, 360)), path.string());
   return path.string();
 }
 
