@@ -21,4 +21,4 @@ drogue_add_test(center circle_fit_3d SRCS circle_fit_3d_test.cc DEPS drogue_cent
 drogue_add_test(center baselines SRCS baselines_test.cc DEPS drogue_center)
 drogue_add_test(center stereo_model SRCS stereo_model_test.cc DEPS drogue_center drogue_sim)
 drogue_add_test(center eq2_geometry SRCS eq2_geometry_test.cc DEPS drogue_center)
-drogue_add_test(center paper_center SRCS paper_center_test.cc DEPS drogue_center)
+drogue_add_test(center paper_center SRCS paper_center_test.cc DEPS drogue_center drogue_sim)

@@ -20,22 +20,27 @@
 // exactly. A stage-2 fit that fails loses the frame for paper-eq2 only.
 //
 // Stage 3. Where the paper is vague, we chose (and say so here):
-// - "neighborhood X_range = 3, Y_range = 9": the horizontal midline of the ROI gathers the
-//   matched points within +-x_range_cells depth-map cells (the paper's map is at half
-//   resolution) of it, the vertical one those within +-y_range_cells, at full resolution;
-// - "select the matching point closest to the outer side of the inner and outer ring
-//   edges": the layers' points nearest the ring bound each edge: the outer edge lies between
-//   the ring cone's outermost point and the front layer's innermost (taken over the
-//   +-y_range_cells band too: the rim's image is large, its chord changes little), the inner
-//   edge between
-//   the coupling face's outermost point (the face's reach is taken over the +-y_range_cells
-//   band, where the face's image is widest, and its middle is the middle of the ring) and
-//   the ring cone's innermost point; without ring points, the span between the layers;
-// - the gradient constraint: each edge is the sub-pixel gradient edge of the rectified left
-//   ROI image along the midline (subpixel_edges.h) in its span nearest the neighbouring
-//   layer's point, among those at least half as strong as the strongest within
-//   2 * edge_search_px of that point (texture is weaker than the ring's edges); a span
-//   without an image edge gives its middle;
+// - "we can extract the matching points of the dense cone near the center line": the rows
+//   (columns) around each midline are matched again, densely (every pixel, ZNCC along the
+//   epipolar rows within the drogue's depth layers, match/row_zncc.h), and join the feature
+//   matches there;
+// - "neighborhood X_range = 3, Y_range = 9": the horizontal midline gathers the points
+//   within +-x_range_cells depth-map cells (the paper's map is at half resolution) of it,
+//   the vertical one those within +-y_range_cells, at full resolution;
+// - "the derivative of the absolute value of the gradient is a fixed value ... perform the
+//   region fitting to compensate the sparse point set": along a midline the ring cone's
+//   depth gradient is regular: in disparity (inverse depth) the rim plane, the coupling face
+//   and the cone's generator are straight lines along a midline through the axis. So each
+//   side's ring-cone points get a straight line, and so do the front layer (the rim plane)
+//   and the back layer (the coupling face) over the wider +-y_range_cells band;
+// - "select the matching point closest to the outer side of the inner and outer ring edges
+//   as the Gaussian peak and valley junction point": the junctions of these lines are the
+//   edges (the wall meets the rim plane at the outer edge, the face at the inner one),
+//   refined to sub-pixel by fitting the whole side's profile around them; no match needs to
+//   lie at the edge itself;
+// - no image-intensity edge: the gradient the paper names is the depth's, and a drogue's
+//   painted bands need not end where its surfaces do;
+// - a target without depth layers (flat) has no ring cone to fit: stage 3 fails on it;
 // - eq. 2 is then solved on these sub-pixel edges with grid factor 1 (px), its -1/+1/+2
 //   terms kept as printed.
 //
@@ -54,7 +59,6 @@
 #include "drogue/center/double_gaussian.h"
 #include "drogue/center/estimator.h"
 #include "drogue/center/ring_edges.h"
-#include "drogue/center/subpixel_edges.h"
 
 namespace drogue {
 
@@ -74,10 +78,19 @@ struct PaperCenterOptions {
   double drogue_depth_mm = 120;      // rim plane to coupling face, mm
   double ring_depth_margin = 0.1;    // t as a share of drogue_depth_mm, [0, 0.5)
   double min_ring_depth_span_mm = 20;  // depth span of a layered target, mm
-  // Stage 3: how far beyond the ring cone's outermost point the outer edge is sought without
-  // a front point, and half the reach of the strength comparison, px.
-  double edge_search_px = 3;
-  SubpixelEdgeOptions image_edges;   // stage 3: gradient edges along the midlines
+  // Stage 3's dense matches near the midlines (paper_center.cc, DenseMidlineMatches): patch
+  // half-size, px; lowest ZNCC kept.
+  int dense_patch_half_px = 4;
+  double dense_min_zncc = 0.8;
+  // Stage 3's lines and junctions (paper_center.cc, Stage3Edges): a side's wall needs this
+  // many points spanning this far along the midline, px; residuals within this are never
+  // rejected as strays, px of disparity; the side profile's residuals are capped here, px
+  // of disparity; and its junctions are sought this far around the lines' crossings, px.
+  int min_wall_points = 4;
+  double min_wall_span_px = 6;
+  double disparity_noise_px = 0.3;
+  double profile_cap_px = 1.0;
+  double refine_px = 4;
   // 3D: left and right centers whose rows differ by more than this give no 3D point, px.
   double max_row_disagreement_px = 3;
 

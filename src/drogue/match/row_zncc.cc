@@ -37,4 +37,57 @@ std::optional<RowMatch> MatchAlongRows(const cv::Mat& patch, const cv::Mat& sear
   return RowMatch{first_px + peak.index + peak.offset, peak.zncc};
 }
 
+DenseRowMatches MatchRowsDense(const cv::Mat& image, const cv::Mat& other, cv::Rect region,
+                               int column_offset_px, int disparity_sign, int d_min, int d_max,
+                               int half) {
+  CheckInput(half >= 1 && d_max >= d_min && image.rows == other.rows &&
+                 image.type() == other.type() && image.channels() == 1,
+             "MatchRowsDense: bad images or ranges");
+  DenseRowMatches result{cv::Mat(region.size(), CV_64F, cv::Scalar(0)),
+                         cv::Mat(region.size(), CV_64F, cv::Scalar(-1))};
+  // The region with a margin of `half`, where every patch fits in `image`.
+  const cv::Rect padded(region.x - half, region.y - half, region.width + 2 * half,
+                        region.height + 2 * half);
+  if (region.empty() || (padded & cv::Rect(0, 0, image.cols, image.rows)) != padded) return result;
+  cv::Mat a, a_mean, a_var;
+  image(padded).convertTo(a, CV_32F);
+  const cv::Size box(2 * half + 1, 2 * half + 1);
+  cv::boxFilter(a, a_mean, CV_32F, box);
+  cv::boxFilter(a.mul(a), a_var, CV_32F, box);
+  a_var -= a_mean.mul(a_mean);
+  // `other`, widened so that every shifted window exists (outside: no contrast, no match).
+  const int reach = std::max(std::abs(d_min), std::abs(d_max)) + std::abs(column_offset_px) + padded.width;
+  cv::Mat wide;
+  other.convertTo(wide, CV_32F);
+  cv::copyMakeBorder(wide, wide, 0, 0, reach, reach, cv::BORDER_CONSTANT, cv::Scalar(0));
+  const cv::Rect inner(half, half, region.width, region.height);
+  std::vector<cv::Mat> scores;
+  for (int d = d_min; d <= d_max; ++d) {
+    const int x0 = padded.x + column_offset_px - disparity_sign * d + reach;
+    const cv::Mat b = wide(cv::Rect(x0, padded.y, padded.width, padded.height));
+    cv::Mat b_mean, b_var, ab;
+    cv::boxFilter(b, b_mean, CV_32F, box);
+    cv::boxFilter(b.mul(b), b_var, CV_32F, box);
+    b_var -= b_mean.mul(b_mean);
+    cv::boxFilter(a.mul(b), ab, CV_32F, box);
+    ab -= a_mean.mul(b_mean);
+    cv::Mat denominator;
+    cv::sqrt(cv::max(a_var.mul(b_var), 0), denominator);
+    cv::Mat z = ab / cv::max(denominator, 1e-3f);
+    z.setTo(-1, denominator < 1e-3f);
+    scores.push_back(z(inner).clone());
+  }
+  std::vector<double> column(scores.size());
+  for (int i = 0; i < region.height; ++i) {
+    for (int j = 0; j < region.width; ++j) {
+      for (std::size_t k = 0; k < scores.size(); ++k) column[k] = scores[k].at<float>(i, j);
+      const ZnccPeak peak = FindZnccPeak(column);
+      if (!peak.bracketed || peak.zncc <= -1) continue;
+      result.disparity_px.at<double>(i, j) = d_min + peak.index + peak.offset;
+      result.zncc.at<double>(i, j) = peak.zncc;
+    }
+  }
+  return result;
+}
+
 }  // namespace drogue

@@ -36,4 +36,18 @@ struct RowMatch {
 std::optional<RowMatch> MatchAlongRows(const cv::Mat& patch, const cv::Mat& search, int first_px,
                                        int last_px);
 
+// Dense matching along rows: for every pixel (x, y) of `region` (in `image`'s pixels), the
+// (2 half + 1)^2 patch around it against the patches of `other` around (x + column_offset_px
+// - disparity_sign * d, y) for the integer disparities d = d_min .. d_max (the same rows;
+// columns outside `other` count as unmatched), ZNCC by box filters and the sub-pixel peak of
+// FindZnccPeak. Per pixel of the region (CV_64F): the disparity, and the peak's ZNCC, -1 where
+// the peak is not bracketed or a patch has no contrast (or leaves `image`).
+struct DenseRowMatches {
+  cv::Mat disparity_px;
+  cv::Mat zncc;
+};
+DenseRowMatches MatchRowsDense(const cv::Mat& image, const cv::Mat& other, cv::Rect region,
+                               int column_offset_px, int disparity_sign, int d_min, int d_max,
+                               int half);
+
 }  // namespace drogue
