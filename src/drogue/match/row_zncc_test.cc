@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include "drogue/match/test_texture.h"
 #include "drogue/util/error.h"
 
 namespace drogue {
@@ -65,6 +66,40 @@ TEST(MatchAlongRows, GivesNothingWhenTheRangeIsOutsideTheSearchImage) {
   const cv::Mat image = Texture({100, 11}, 0);
   EXPECT_FALSE(MatchAlongRows(image.colRange(0, 11), image, 200, 300));
   EXPECT_FALSE(MatchAlongRows(image.colRange(0, 11), image.rowRange(0, 5), 10, 50));
+}
+
+// A 9-px patch's ZNCC peak is sharp and far from a parabola over three steps: the vertex
+// is pulled towards the integer step ("pixel locking") by up to ~0.1 px at 0.4 px off it.
+constexpr double kDenseShiftTolerancePx = 0.15;
+
+TEST(MatchRowsDense, RecoversAKnownDisparityAtEveryPixel) {
+  // Pixel x of `image` shows the texture at x; `other` shows it at x - 23.4, and, with its
+  // columns counted from 10 px later (column_offset_px = 10), at x - 23.4 - 10.
+  const cv::Mat image = Texture({220, 60}, 0);
+  const cv::Rect region(40, 10, 120, 40);
+  for (const int offset : {0, 10}) {
+    const cv::Mat other = Texture(image.size(), -23.4 + offset);
+    const DenseRowMatches m = MatchRowsDense(image, other, region, offset, 1, 15, 30, 4);
+    for (int i = 0; i < region.height; ++i) {
+      for (int j = 0; j < region.width; ++j) {
+        ASSERT_GT(m.zncc.at<double>(i, j), 0.95) << i << " " << j;  // at 0.4 px off an integer step
+        EXPECT_NEAR(m.disparity_px.at<double>(i, j), 23.4, kDenseShiftTolerancePx);
+      }
+    }
+  }
+}
+
+TEST(MatchRowsDense, FindsNoGoodMatchOutsideTheRangeOrWithoutContrast) {
+  const cv::Mat image = RandomTexture({220, 60}, 3);
+  // The true disparity 0 lies outside 5..20.
+  const DenseRowMatches outside = MatchRowsDense(image, image, {40, 10, 30, 20}, 0, 1, 5, 20, 4);
+  EXPECT_EQ(cv::countNonZero(outside.zncc > 0.8), 0);
+  cv::Mat flat = image.clone();
+  flat(cv::Rect(80, 0, 40, 60)).setTo(100);
+  const DenseRowMatches plain = MatchRowsDense(flat, image, {90, 10, 20, 20}, 0, 1, -5, 5, 4);
+  EXPECT_EQ(cv::countNonZero(plain.zncc != -1), 0);
+  EXPECT_THROW(MatchRowsDense(image, image.rowRange(0, 30), {40, 10, 30, 20}, 0, 1, 5, 20, 4),
+               InputError);
 }
 
 }  // namespace
