@@ -68,9 +68,11 @@ TEST(MatchAlongRows, GivesNothingWhenTheRangeIsOutsideTheSearchImage) {
   EXPECT_FALSE(MatchAlongRows(image.colRange(0, 11), image.rowRange(0, 5), 10, 50));
 }
 
-// A 9-px patch's ZNCC peak is sharp and far from a parabola over three steps: the vertex
-// is pulled towards the integer step ("pixel locking") by up to ~0.1 px at 0.4 px off it.
-constexpr double kDenseShiftTolerancePx = 0.15;
+// A 9-px patch's ZNCC peak is far from a parabola over three steps: the vertex is pulled
+// towards the integer step ("pixel locking"), at 0.4 px off it by up to 0.2 px at single
+// pixels, by less on average.
+constexpr double kDenseShiftTolerancePx = 0.2;
+constexpr double kDenseMeanShiftTolerancePx = 0.1;
 
 TEST(MatchRowsDense, RecoversAKnownDisparityAtEveryPixel) {
   // Pixel x of `image` shows the texture at x; `other` shows it at x - 23.4, and, with its
@@ -80,6 +82,7 @@ TEST(MatchRowsDense, RecoversAKnownDisparityAtEveryPixel) {
   for (const int offset : {0, 10}) {
     const cv::Mat other = Texture(image.size(), -23.4 + offset);
     const DenseRowMatches m = MatchRowsDense(image, other, region, offset, 1, 15, 30, 4);
+    EXPECT_NEAR(cv::mean(m.disparity_px)[0], 23.4, kDenseMeanShiftTolerancePx);
     for (int i = 0; i < region.height; ++i) {
       for (int j = 0; j < region.width; ++j) {
         ASSERT_GT(m.zncc.at<double>(i, j), 0.95) << i << " " << j;  // at 0.4 px off an integer step
