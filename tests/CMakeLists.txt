@@ -61,3 +61,11 @@ if(TARGET test_e2e_hostile_numbers)
   target_compile_definitions(test_e2e_hostile_numbers PRIVATE DROGUE_EXE="$<TARGET_FILE:drogue>"
     DROGUE_CAMERA_TESTDATA_DIR="${PROJECT_SOURCE_DIR}/src/drogue/camera/testdata")
 endif()
+
+# drogue track's other inputs and outputs (issue 15): the overlay read back, EuRoC/ASL and
+# two globs, videos played as if live with --realtime, live inputs that cannot be opened.
+drogue_add_test(e2e track_inputs SRCS track_inputs_test.cc DEPS nlohmann_json::nlohmann_json ${OpenCV_LIBS})
+if(TARGET test_e2e_track_inputs)
+  add_dependencies(test_e2e_track_inputs drogue)
+  target_compile_definitions(test_e2e_track_inputs PRIVATE DROGUE_EXE="$<TARGET_FILE:drogue>")
+endif()

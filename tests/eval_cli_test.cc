@@ -90,6 +90,34 @@ TEST(EvalCommand, PrintsHandComputedFiguresAsJson) {
   EXPECT_EQ(box["ok_without_axis"], 3);
 }
 
+// Another tool's minimal lines (frame, status, center_px): method named after the file.
+// Errors against the fixture's truth (3,4), (0,0), (0,1), (0,-1), frame 2 lost:
+// rms u = sqrt(9/4), rms v = sqrt(18/4).
+TEST(EvalCommand, ScoresAnotherToolsMinimalLinesUnderTheFilesName) {
+  const std::string path =
+      (std::filesystem::temp_directory_path() / ("theirs_" + std::to_string(getpid()) + ".jsonl"))
+          .string();
+  std::ofstream(path) << R"({"frame":0,"status":"ok","center_px":[643,364]})" << "\n"
+                      << R"({"frame":1,"status":"ok","center_px":[650,360]})" << "\n"
+                      << R"({"frame":2,"status":"lost"})" << "\n"
+                      << R"({"frame":3,"status":"ok","center_px":[670,361]})" << "\n"
+                      << R"({"frame":4,"status":"ok","center_px":[680,359]})" << "\n";
+  const CommandRun run = RunDrogue("eval " + kData + " --results " + path + " --json");
+  std::filesystem::remove(path);
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_EQ(run.err, "");
+  const nlohmann::json j = nlohmann::json::parse(run.out);
+  EXPECT_TRUE(j["malformed"].empty());
+  ASSERT_EQ(j["methods"].size(), 1u);
+  const nlohmann::json& theirs = j["methods"][0];
+  EXPECT_EQ(theirs["method"], "theirs_" + std::to_string(getpid()));
+  EXPECT_EQ(theirs["ok"], 4);
+  EXPECT_EQ(theirs["lost"], 1);
+  EXPECT_NEAR(theirs["rms_u_px"].get<double>(), 1.5, kTolerance);
+  EXPECT_NEAR(theirs["rms_v_px"].get<double>(), std::sqrt(4.5), kTolerance);
+  EXPECT_TRUE(theirs["sigma_ratio"].is_null());
+}
+
 TEST(EvalCommand, PrintsAnAlignedTableByDefault) {
   const CommandRun run = RunDrogue("eval " + kData + " --results " + kData + "/results.jsonl");
   ASSERT_EQ(run.exit_code, 0) << run.err;

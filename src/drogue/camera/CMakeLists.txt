@@ -1,5 +1,5 @@
 drogue_add_module(camera SRCS stereo_rig.cc calibration_io.cc rectification.cc
-  calibration_import.cc chessboard_calibration.cc
+  calibration_import.cc plain_yaml.cc chessboard_calibration.cc
   DEPS drogue_util ${OpenCV_LIBS})
 drogue_add_test(camera stereo_rig SRCS stereo_rig_test.cc DEPS drogue_camera)
 drogue_add_test(camera calibration_io SRCS calibration_io_test.cc DEPS drogue_camera)
@@ -11,3 +11,4 @@ if(TARGET test_camera_calibration_import)
 endif()
 drogue_add_test(camera chessboard_calibration SRCS chessboard_calibration_test.cc
   DEPS drogue_camera)
+drogue_add_test(camera plain_yaml SRCS plain_yaml_test.cc DEPS drogue_camera)

@@ -11,6 +11,7 @@
 #include <opencv2/core/persistence.hpp>
 
 #include "drogue/camera/calibration_io.h"
+#include "drogue/camera/plain_yaml.h"
 #include "drogue/util/error.h"
 #include "drogue/util/file.h"
 #include "drogue/util/parse_number.h"
@@ -193,6 +194,70 @@ void ReadBouguetCamera(const std::map<std::string, std::vector<std::string>>& va
   D = cv::Vec<double, 5>(kc[0], kc[1], kc[2], kc[3], kc[4]);
 }
 
+// --- ROS camera_info and Kalibr camchain (plain YAML) ---
+
+constexpr double kMmPerMetre = 1000;
+// How far from orthonormal a rectification rotation may be (|R^T R - I|, Frobenius).
+constexpr double kRotationTolerance = 1e-6;
+
+// An image side in 1..kMaxImageSidePx.
+int YamlSide(const YamlNode& node, const std::string& path) {
+  return static_cast<int>(YamlInt(node, path, 1, kMaxImageSidePx));
+}
+
+// The {rows, cols, data} matrix `key` of a camera_info file, which must be rows x cols.
+cv::Mat RosMatrix(const YamlNode& root, const std::string& path, const std::string& key, int rows,
+                  int cols) {
+  const YamlNode& node = YamlField(root, key, path);
+  const long long found_rows = YamlInt(YamlField(node, "rows", path), path, 0, 1000);
+  const long long found_cols = YamlInt(YamlField(node, "cols", path), path, 0, 1000);
+  CheckInput(found_rows == rows && found_cols == cols,
+             path + ": key " + key + " must be " + std::to_string(rows) + "x" +
+                 std::to_string(cols) + ", found " + std::to_string(found_rows) + "x" +
+                 std::to_string(found_cols));
+  const std::vector<double> data =
+      YamlNumbers(YamlField(node, "data", path), path, static_cast<std::size_t>(rows * cols));
+  return cv::Mat(data, true).reshape(1, rows);
+}
+
+void CheckDistortionModel(const std::string& model, const std::string& expected,
+                          const std::string& where) {
+  CheckInput(model == expected, where + " is '" + model + "'; drogue reads only '" + expected +
+                                    "' (OpenCV's k1 k2 p1 p2 k3 lens model)");
+}
+
+struct RosCamera {
+  cv::Size image_size;
+  cv::Matx33d K;
+  cv::Vec<double, 5> D;
+  cv::Matx33d rectification;  // camera frame -> rectified frame
+  cv::Vec3d t_m;              // rectified frame -> this rectified camera, metres
+};
+
+RosCamera ReadRosCamera(const std::string& path) {
+  const YamlNode root = ReadPlainYaml(path);
+  RosCamera camera;
+  camera.image_size = cv::Size(YamlSide(YamlField(root, "image_width", path), path),
+                               YamlSide(YamlField(root, "image_height", path), path));
+  camera.K = cv::Matx33d(RosMatrix(root, path, "camera_matrix", 3, 3));
+  CheckFocalLengths(camera.K, path + ": key camera_matrix");
+  CheckDistortionModel(YamlString(YamlField(root, "distortion_model", path), path), "plumb_bob",
+                       path + ": key distortion_model");
+  camera.D = cv::Vec<double, 5>(RosMatrix(root, path, "distortion_coefficients", 1, 5));
+  camera.rectification = cv::Matx33d(RosMatrix(root, path, "rectification_matrix", 3, 3));
+  CheckInput(cv::norm(camera.rectification.t() * camera.rectification - cv::Matx33d::eye()) <=
+                     kRotationTolerance &&
+                 cv::determinant(camera.rectification) > 0,
+             path + ": key rectification_matrix is not a rotation");
+  const cv::Matx34d P(RosMatrix(root, path, "projection_matrix", 3, 4));
+  const cv::Matx33d K_rectified = P.get_minor<3, 3>(0, 0);
+  CheckInput(K_rectified(0, 0) > 0 && K_rectified(1, 1) > 0 &&
+                 K_rectified(2, 0) == 0 && K_rectified(2, 1) == 0 && K_rectified(2, 2) == 1,
+             path + ": key projection_matrix is not [fx' 0 cx' Tx; 0 fy' cy' Ty; 0 0 1 0]");
+  camera.t_m = K_rectified.inv() * cv::Vec3d(P(0, 3), P(1, 3), P(2, 3));
+  return camera;
+}
+
 }  // namespace
 
 std::string CalibrationFormatName(CalibrationFormat format) {
@@ -203,6 +268,10 @@ std::string CalibrationFormatName(CalibrationFormat format) {
       return "opencv-stereo-calib";
     case CalibrationFormat::kBouguet:
       return "bouguet-matlab";
+    case CalibrationFormat::kRosCameraInfo:
+      return "ros-camera-info";
+    case CalibrationFormat::kKalibr:
+      return "kalibr";
   }
   return "unknown";
 }
@@ -212,9 +281,14 @@ CalibrationFormat DetectCalibrationFormat(const std::string& path) {
   if (!LooksLikeFileStorage(text) && text.find("fc_left") != std::string::npos) {
     return CalibrationFormat::kBouguet;
   }
-  CheckInput(LooksLikeFileStorage(text),
-             path + ": not a recognized calibration file (expected the canonical YAML, OpenCV "
-                    "stereo_calib's intrinsics.yml or Bouguet's Calib_Results_stereo.m)");
+  if (!LooksLikeFileStorage(text)) {
+    const YamlNode root = ReadPlainYaml(path);
+    if (root.Find("camera_matrix")) return CalibrationFormat::kRosCameraInfo;
+    if (root.Find("cam0")) return CalibrationFormat::kKalibr;
+    throw InputError(path + ": not a recognized calibration file (expected the canonical YAML, "
+                            "OpenCV stereo_calib's intrinsics.yml, Bouguet's "
+                            "Calib_Results_stereo.m, a ROS camera_info or a Kalibr camchain)");
+  }
   const cv::FileStorage fs = OpenFileStorage(path, "calibration");
   if (!fs["K1"].empty()) return CalibrationFormat::kCanonical;
   if (!fs["M1"].empty()) return CalibrationFormat::kOpenCvSample;
@@ -270,20 +344,98 @@ StereoRig ImportBouguetStereo(const std::string& path, std::optional<cv::Size> i
   return CheckedRig(rig, path);
 }
 
-StereoRig LoadAnyCalibration(const std::string& path, const std::string& extrinsics_path,
+StereoRig ImportRosStereo(const std::string& left_path, const std::string& right_path) {
+  const RosCamera left = ReadRosCamera(left_path);
+  const RosCamera right = ReadRosCamera(right_path);
+  CheckInput(left.image_size == right.image_size,
+             right_path + ": image size " + SizeText(right.image_size) + " differs from " +
+                 left_path + "'s " + SizeText(left.image_size));
+  StereoRig rig;
+  rig.image_size = left.image_size;
+  rig.K1 = left.K;
+  rig.D1 = left.D;
+  rig.K2 = right.K;
+  rig.D2 = right.D;
+  rig.R = right.rectification.t() * left.rectification;
+  rig.T_mm = kMmPerMetre * (right.rectification.t() * (right.t_m - left.t_m));
+  CheckInput(cv::norm(rig.T_mm) > 0,
+             right_path + ": key projection_matrix has no baseline (P(0,3) = -fx' * baseline "
+                          "for the right camera); is it the right camera's file?");
+  return CheckedRig(rig, left_path);
+}
+
+StereoRig ImportKalibrCamchain(const std::string& path) {
+  const YamlNode root = ReadPlainYaml(path);
+  StereoRig rig;
+  cv::Size sizes[2];
+  for (int i = 0; i < 2; ++i) {
+    const YamlNode& cam = YamlField(root, "cam" + std::to_string(i), path);
+    const std::string model = YamlString(YamlField(cam, "camera_model", path), path);
+    CheckInput(model == "pinhole", path + ": key " + cam.name + ".camera_model is '" + model +
+                                       "'; drogue reads only 'pinhole'");
+    CheckDistortionModel(YamlString(YamlField(cam, "distortion_model", path), path), "radtan",
+                         path + ": key " + cam.name + ".distortion_model");
+    const auto f = YamlNumbers(YamlField(cam, "intrinsics", path), path, 4);
+    const auto d = YamlNumbers(YamlField(cam, "distortion_coeffs", path), path, 4);
+    const YamlNode& wh = YamlField(cam, "resolution", path);
+    const auto side = [&](int k) {
+      CheckInput(wh.kind == YamlNode::Kind::kSequence && wh.items.size() == 2,
+                 path + ": key " + wh.name + " must be [width, height]");
+      return YamlSide(wh.items[k], path);
+    };
+    sizes[i] = cv::Size(side(0), side(1));
+    (i == 0 ? rig.K1 : rig.K2) = cv::Matx33d(f[0], 0, f[2], 0, f[1], f[3], 0, 0, 1);
+    CheckFocalLengths(i == 0 ? rig.K1 : rig.K2, path + ": key " + cam.name + ".intrinsics");
+    (i == 0 ? rig.D1 : rig.D2) = cv::Vec<double, 5>(d[0], d[1], d[2], d[3], 0);
+  }
+  CheckInput(sizes[0] == sizes[1], path + ": key cam1.resolution " + SizeText(sizes[1]) +
+                                       " differs from cam0's " + SizeText(sizes[0]));
+  rig.image_size = sizes[0];
+  const YamlNode& T = YamlField(YamlField(root, "cam1", path), "T_cn_cnm1", path);
+  CheckInput(T.kind == YamlNode::Kind::kSequence && T.items.size() == 4,
+             path + ": key " + T.name + " must be 4 rows of 4 numbers");
+  cv::Matx44d transform;
+  for (int r = 0; r < 4; ++r) {
+    const auto row = YamlNumbers(T.items[r], path, 4);
+    for (int c = 0; c < 4; ++c) transform(r, c) = row[c];
+  }
+  CheckInput(transform(3, 0) == 0 && transform(3, 1) == 0 && transform(3, 2) == 0 &&
+                 transform(3, 3) == 1,
+             path + ": key " + T.name + ": the last row must be [0, 0, 0, 1]");
+  rig.R = transform.get_minor<3, 3>(0, 0);
+  rig.T_mm = kMmPerMetre * cv::Vec3d(transform(0, 3), transform(1, 3), transform(2, 3));
+  return CheckedRig(rig, path);
+}
+
+StereoRig LoadAnyCalibration(const std::string& path, const std::string& second_path,
                              std::optional<cv::Size> image_size) {
-  switch (DetectCalibrationFormat(path)) {
-    case CalibrationFormat::kCanonical: {
-      const StereoRig rig = ReadStereoRig(path);
-      if (image_size) CheckImageSize(rig, *image_size, path + ": the given image size");
-      return rig;
-    }
+  const CalibrationFormat format = DetectCalibrationFormat(path);
+  CheckInput(second_path.empty() || format == CalibrationFormat::kOpenCvSample ||
+                 format == CalibrationFormat::kRosCameraInfo,
+             second_path + ": a second calibration file is read only with OpenCV "
+                           "stereo_calib's intrinsics or a ROS camera_info; " + path + " is " +
+                 CalibrationFormatName(format));
+  StereoRig rig;
+  switch (format) {
     case CalibrationFormat::kOpenCvSample:
-      return ImportOpenCvStereoCalib(path, extrinsics_path, image_size);
+      return ImportOpenCvStereoCalib(path, second_path, image_size);
     case CalibrationFormat::kBouguet:
       return ImportBouguetStereo(path, image_size);
+    case CalibrationFormat::kCanonical:
+      rig = ReadStereoRig(path);
+      break;
+    case CalibrationFormat::kRosCameraInfo:
+      CheckInput(!second_path.empty(),
+                 path + ": a ROS camera_info file holds one camera; give the right camera's "
+                        "file too (--right, --calib-right)");
+      rig = ImportRosStereo(path, second_path);
+      break;
+    case CalibrationFormat::kKalibr:
+      rig = ImportKalibrCamchain(path);
+      break;
   }
-  throw InputError(path + ": unknown calibration format");
+  if (image_size) CheckImageSize(rig, *image_size, path + ": the given image size");
+  return rig;
 }
 
 cv::Size ParseImageSize(const std::string& text, const std::string& what) {

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include <gtest/gtest.h>
+#include <opencv2/calib3d.hpp>
 #include <opencv2/core/persistence.hpp>
 
 #include "drogue/camera/calibration_io.h"
@@ -288,6 +289,166 @@ TEST(LoadAnyCalibration, UnknownOrMismatchedFilesThrowInputErrorNamingTheFile) {
   WriteStereoRig(PaperRig(), canonical);
   EXPECT_NE(InputErrorOf([&] { LoadAnyCalibration(canonical, "", cv::Size(640, 480)); })
                 .find("but the calibration is for 1936x1456"),
+            std::string::npos);
+}
+
+// --- ROS camera_calibration and Kalibr ---
+
+// The numbers, 17 significant digits, `per_line` to a line, as in a ROS camera_info's data.
+std::string YamlList(const double* values, int count, int per_line) {
+  std::string text = "[";
+  for (int i = 0; i < count; ++i) {
+    text += cv::format("%.17g", values[i]) + (i + 1 < count ? "," : "]");
+    if (i + 1 < count) text += (i + 1) % per_line == 0 ? "\n          " : " ";
+  }
+  return text;
+}
+
+std::string RosMatrixText(const std::string& key, const cv::Mat& m) {
+  const cv::Mat d = m.isContinuous() ? m : m.clone();
+  return key + ":\n  rows: " + std::to_string(d.rows) + "\n  cols: " + std::to_string(d.cols) +
+         "\n  data: " + YamlList(d.ptr<double>(), d.rows * d.cols, d.cols) + "\n";
+}
+
+// Writes `rig` as ROS camera_calibration's stereo output does: the rectification of
+// cv::stereoRectify (which camera_calibration calls) with the baseline in metres.
+void WriteRosPair(const StereoRig& rig, const std::string& left_path,
+                  const std::string& right_path) {
+  cv::Mat R1, R2, P1, P2, Q;
+  cv::stereoRectify(rig.K1, rig.D1, rig.K2, rig.D2, rig.image_size, rig.R, rig.T_mm / 1000.0, R1,
+                    R2, P1, P2, Q, cv::CALIB_ZERO_DISPARITY, 0);
+  const auto write = [&](const std::string& path, const std::string& name, const cv::Matx33d& K,
+                         const cv::Vec<double, 5>& D, const cv::Mat& R, const cv::Mat& P) {
+    std::ofstream(path) << "image_width: " << rig.image_size.width
+                        << "\nimage_height: " << rig.image_size.height
+                        << "\ncamera_name: " << name << "\n"
+                        << RosMatrixText("camera_matrix", cv::Mat(K))
+                        << "distortion_model: plumb_bob\n"
+                        << RosMatrixText("distortion_coefficients", cv::Mat(D).t())
+                        << RosMatrixText("rectification_matrix", R)
+                        << RosMatrixText("projection_matrix", P);
+  };
+  write(left_path, "narrow_stereo/left", rig.K1, rig.D1, R1, P1);
+  write(right_path, "narrow_stereo/right", rig.K2, rig.D2, R2, P2);
+}
+
+// Writes `rig` (k3 = 0) as Kalibr's camchain.yaml, T_cn_cnm1 in metres.
+void WriteKalibrCamchain(const StereoRig& rig, const std::string& path) {
+  std::ofstream out(path);
+  for (int i = 0; i < 2; ++i) {
+    const cv::Matx33d& K = i == 0 ? rig.K1 : rig.K2;
+    const cv::Vec<double, 5>& D = i == 0 ? rig.D1 : rig.D2;
+    out << "cam" << i << ":\n";
+    if (i == 1) {
+      out << "  T_cn_cnm1:\n";
+      for (int r = 0; r < 3; ++r) {
+        const double row[4] = {rig.R(r, 0), rig.R(r, 1), rig.R(r, 2), rig.T_mm[r] / 1000.0};
+        out << "  - " << YamlList(row, 4, 4) << "\n";
+      }
+      out << "  - [0.0, 0.0, 0.0, 1.0]\n";
+    }
+    const double intrinsics[4] = {K(0, 0), K(1, 1), K(0, 2), K(1, 2)};
+    const double width_height[2] = {double(rig.image_size.width), double(rig.image_size.height)};
+    out << "  cam_overlaps: [" << 1 - i << "]\n  camera_model: pinhole\n"
+        << "  distortion_coeffs: " << YamlList(D.val, 4, 4) << "\n"
+        << "  distortion_model: radtan\n  intrinsics: " << YamlList(intrinsics, 4, 4) << "\n"
+        << "  resolution: " << YamlList(width_height, 2, 2) << "\n"
+        << "  rostopic: /cam" << i << "/image_raw\n";
+  }
+}
+
+// `text` with its first `from` replaced by `to`.
+std::string Replaced(std::string text, const std::string& from, const std::string& to) {
+  const std::size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  return at == std::string::npos ? text : text.replace(at, from.size(), to);
+}
+
+TEST(RosImport, PaperRigWrittenAsCameraCalibrationsStereoOutputComesBackTo1e9) {
+  const TempDir dir;
+  const StereoRig rig = PaperRig();
+  WriteRosPair(rig, dir.Path("left.yaml"), dir.Path("right.yaml"));
+  EXPECT_EQ(DetectCalibrationFormat(dir.Path("left.yaml")), CalibrationFormat::kRosCameraInfo);
+  ExpectSameRig(ImportRosStereo(dir.Path("left.yaml"), dir.Path("right.yaml")), rig, kExact);
+  ExpectSameRig(LoadAnyCalibration(dir.Path("left.yaml"), dir.Path("right.yaml")), rig, kExact);
+  // A vertical pair: the baseline is in P(1,3) of the lower camera.
+  StereoRig vertical = rig;
+  vertical.T_mm = cv::Vec3d(0.56396, -234.21569, 2.83945);
+  WriteRosPair(vertical, dir.Path("top.yaml"), dir.Path("bottom.yaml"));
+  ExpectSameRig(ImportRosStereo(dir.Path("top.yaml"), dir.Path("bottom.yaml")), vertical, kExact);
+}
+
+TEST(RosImport, BadFilesThrowOneMessageNamingTheFileAndKey) {
+  const TempDir dir;
+  WriteRosPair(PaperRig(), dir.Path("left.yaml"), dir.Path("right.yaml"));
+  const std::string left = ReadFile(dir.Path("left.yaml"));
+  const std::string right = dir.Path("right.yaml");
+  struct Case {
+    std::string from, to, expected;
+  };
+  const std::vector<Case> cases = {
+      {"plumb_bob", "equidistant", "key distortion_model is 'equidistant'; drogue reads only 'plumb_bob'"},
+      {"data: [2788.27261", "data: [2788.27261xyz", "key camera_matrix.data[0]"},
+      {"camera_matrix:\n  rows: 3", "camera_matrix:\n  rows: 2", "key camera_matrix must be 3x3, found 2x3"},
+      {"projection_matrix", "projection_matrx", "missing key projection_matrix"},
+      {"image_width: 1936", "image_width: 0x790", "key image_width"},
+      {"rectification_matrix:\n  rows: 3\n  cols: 3\n  data: [",
+       "rectification_matrix:\n  rows: 3\n  cols: 3\n  data: [2", "key rectification_matrix is not a rotation"},
+  };
+  for (const Case& c : cases) {
+    const std::string path = dir.Write("bad.yaml", Replaced(left, c.from, c.to));
+    const std::string message = InputErrorOf([&] { ImportRosStereo(path, right); });
+    EXPECT_NE(message.find(path + ": "), std::string::npos) << message;
+    EXPECT_NE(message.find(c.expected), std::string::npos) << message;
+  }
+  // The left file twice, no right file, sizes that differ.
+  EXPECT_NE(InputErrorOf([&] { ImportRosStereo(dir.Path("left.yaml"), dir.Path("left.yaml")); })
+                .find("is it the right camera's file?"),
+            std::string::npos);
+  EXPECT_NE(InputErrorOf([&] { LoadAnyCalibration(dir.Path("left.yaml")); })
+                .find("give the right camera's file too"),
+            std::string::npos);
+  const std::string small = dir.Write("small.yaml", Replaced(left, "image_width: 1936", "image_width: 640"));
+  EXPECT_NE(InputErrorOf([&] { ImportRosStereo(small, right); }).find("differs from"),
+            std::string::npos);
+}
+
+TEST(KalibrImport, PaperRigWrittenAsCamchainComesBackTo1e9) {
+  const TempDir dir;
+  const StereoRig rig = PaperRig();  // k3 = 0: radtan holds it exactly
+  WriteKalibrCamchain(rig, dir.Path("camchain.yaml"));
+  EXPECT_EQ(DetectCalibrationFormat(dir.Path("camchain.yaml")), CalibrationFormat::kKalibr);
+  ExpectSameRig(ImportKalibrCamchain(dir.Path("camchain.yaml")), rig, kExact);
+  ExpectSameRig(LoadAnyCalibration(dir.Path("camchain.yaml")), rig, kExact);
+}
+
+TEST(KalibrImport, OtherModelsAndBadEntriesAreRefusedByName) {
+  const TempDir dir;
+  WriteKalibrCamchain(PaperRig(), dir.Path("camchain.yaml"));
+  const std::string good = ReadFile(dir.Path("camchain.yaml"));
+  struct Case {
+    std::string from, to, expected;
+  };
+  const std::vector<Case> cases = {
+      {"distortion_model: radtan\n  intrinsics: [2806",
+       "distortion_model: equidistant\n  intrinsics: [2806",
+       "key cam1.distortion_model is 'equidistant'; drogue reads only 'radtan'"},
+      {"camera_model: pinhole", "camera_model: omni", "key cam0.camera_model is 'omni'"},
+      {"  - [0.0, 0.0, 0.0, 1.0]\n", "", "key cam1.T_cn_cnm1 must be 4 rows of 4 numbers"},
+      {"[0.0, 0.0, 0.0, 1.0]", "[0.0, 0.0, 1.0, 1.0]", "the last row must be [0, 0, 0, 1]"},
+      {"resolution: [1936, 1456]\n  rostopic: /cam1", "resolution: [640, 480]\n  rostopic: /cam1",
+       "key cam1.resolution 640x480 differs from cam0's 1936x1456"},
+      {"intrinsics: [2788.27261", "intrinsics: [-2788.27261", "key cam0.intrinsics has a non-positive"},
+      {"cam1:", "cam2:", "missing key cam1"},
+  };
+  for (const Case& c : cases) {
+    const std::string path = dir.Write("bad.yaml", Replaced(good, c.from, c.to));
+    const std::string message = InputErrorOf([&] { LoadAnyCalibration(path); });
+    EXPECT_NE(message.find(path + ": "), std::string::npos) << message;
+    EXPECT_NE(message.find(c.expected), std::string::npos) << message;
+  }
+  EXPECT_NE(InputErrorOf([&] { LoadAnyCalibration(dir.Path("camchain.yaml"), dir.Path("x")); })
+                .find("a second calibration file is read only with"),
             std::string::npos);
 }
 

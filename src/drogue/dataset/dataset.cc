@@ -8,6 +8,7 @@
 
 #include <opencv2/imgcodecs.hpp>
 
+#include "drogue/camera/calibration_import.h"
 #include "drogue/camera/calibration_io.h"
 #include "drogue/util/image_io.h"
 #include "drogue/util/error.h"
@@ -88,7 +89,7 @@ Dataset Dataset::Open(const std::string& dir) {
   CheckInput(fs::exists(calib), calib + ": calibration file not found");
   Dataset dataset;
   dataset.dir_ = dir;
-  dataset.rig_ = ReadStereoRig(calib);
+  dataset.rig_ = LoadAnyCalibration(calib);
   for (const char* side : {"left", "right"}) {
     const fs::path folder = fs::path(dir) / side;
     CheckInput(fs::is_directory(folder), folder.string() + ": no such folder of the dataset");
@@ -119,17 +120,21 @@ Dataset Dataset::Open(const std::string& dir) {
 }
 
 Dataset::Frame Dataset::Load(int id) const {
-  Frame frame;
+  return LoadFramePair(id, FramePath(dir_, "left", id), FramePath(dir_, "right", id), rig_);
+}
+
+Dataset::Frame LoadFramePair(int id, const std::string& left_path, const std::string& right_path,
+                             const StereoRig& rig) {
+  Dataset::Frame frame;
   frame.id = id;
-  for (const auto& [side, image] : {std::pair{"left", &frame.left}, {"right", &frame.right}}) {
-    const std::string path = FramePath(dir_, side, id);
+  for (const auto& [path, image] : {std::pair{&left_path, &frame.left}, {&right_path, &frame.right}}) {
     std::string error;
-    if (!fs::exists(path)) {
-      error = path + ": missing";
+    if (!fs::exists(*path)) {
+      error = *path + ": missing";
     } else {
       try {
-        *image = ReadGrayImage(path);
-        CheckImageSize(rig_, image->size(), path);
+        *image = ReadGrayImage(*path);
+        CheckImageSize(rig, image->size(), *path);
       } catch (const InputError& e) {  // reported in the frame, not thrown: the run goes on
         image->release();
         error = e.what();

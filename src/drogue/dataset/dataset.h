@@ -3,6 +3,7 @@
 // and optionally DIR/groundtruth.csv (dataset/groundtruth.h).
 #pragma once
 
+#include <chrono>
 #include <optional>
 #include <string>
 #include <vector>
@@ -54,6 +55,9 @@ class Dataset {
     cv::Mat left, right;             // CV_8UC1, rig().image_size
     std::string error;               // non-empty if a file is missing, unreadable, empty or
                                      // of the wrong size (then left/right may be empty)
+    std::optional<long long> timestamp_ns;  // of a recording that has them (EuRoC)
+    // When a live source delivered the frame (pipeline/realtime.h), for its latency.
+    std::optional<std::chrono::steady_clock::time_point> captured;
   };
 
   const std::string& dir() const { return dir_; }
@@ -80,5 +84,10 @@ class Dataset {
 
 // DIR/SIDE/NNNNNN.png, SIDE = "left" or "right".
 std::string FramePath(const std::string& dir, const std::string& side, int id);
+
+// Loads the images of frame `id` from two files, checked against the rig's image size; never
+// throws: a missing, unreadable or wrong-sized file is named in frame.error.
+Dataset::Frame LoadFramePair(int id, const std::string& left_path, const std::string& right_path,
+                             const StereoRig& rig);
 
 }  // namespace drogue

@@ -1,6 +1,7 @@
 #include "drogue/dataset/results.h"
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 
@@ -29,6 +30,8 @@ bool AllFinite(std::initializer_list<double> values) {
 // The rules shared by the writer and the reader (see ToJsonLine in the header).
 void CheckFrameResult(const FrameResult& r) {
   CheckInput(r.frame >= 0, "frame " + std::to_string(r.frame) + ": frame must be >= 0");
+  CheckInput(!r.timestamp_ns || *r.timestamp_ns >= 0,
+             "frame " + std::to_string(r.frame) + ": timestamp_ns must be >= 0");
   const std::string where = "frame " + std::to_string(r.frame) + ": ";
   if (r.ok) {
     CheckInput(r.center_px.has_value(), where + "status ok without center_px");
@@ -53,11 +56,17 @@ void CheckFrameResult(const FrameResult& r) {
     CheckInput(AllFinite({b.x, b.y, b.width, b.height}), where + "non-finite box");
     CheckInput(b.width >= 0 && b.height >= 0, where + "negative box size");
   }
-  CheckInput(std::isfinite(r.confidence) && r.confidence >= 0 && r.confidence <= 1,
-             where + "confidence must be in [0,1]");
+  if (r.confidence) {
+    CheckInput(std::isfinite(*r.confidence) && *r.confidence >= 0 && *r.confidence <= 1,
+               where + "confidence must be in [0,1]");
+  }
   if (r.sigma_px) {
     CheckInput(std::isfinite(*r.sigma_px) && *r.sigma_px >= 0,
                where + "sigma_px must be finite and >= 0");
+  }
+  if (r.latency_ms) {
+    CheckInput(std::isfinite(*r.latency_ms) && *r.latency_ms >= 0,
+               where + "latency_ms must be finite and >= 0");
   }
   for (const auto& [stage, ms] : r.timing_ms) {
     CheckInput(std::isfinite(ms) && ms >= 0,
@@ -100,6 +109,7 @@ std::string ToJsonLine(const FrameResult& r) {
   CheckFrameResult(r);
   Json j;
   j["frame"] = r.frame;
+  if (r.timestamp_ns) j["timestamp_ns"] = *r.timestamp_ns;
   j["status"] = r.ok ? "ok" : "lost";
   if (r.center_px) j["center_px"] = {r.center_px->x, r.center_px->y};
   if (r.center_in_left_mm) {
@@ -114,11 +124,14 @@ std::string ToJsonLine(const FrameResult& r) {
     const cv::Rect2d& b = *r.box_px;
     j["box"] = {b.x, b.y, b.width, b.height};
   }
-  j["confidence"] = r.confidence;
+  if (r.confidence) j["confidence"] = *r.confidence;
   if (r.sigma_px) j["sigma_px"] = *r.sigma_px;
-  j["method"] = r.method;
-  j["timing_ms"] = Json::object();
-  for (const auto& [stage, ms] : r.timing_ms) j["timing_ms"][stage] = ms;
+  if (r.latency_ms) j["latency_ms"] = *r.latency_ms;
+  if (!r.method.empty()) j["method"] = r.method;
+  if (!r.timing_ms.empty()) {
+    j["timing_ms"] = Json::object();
+    for (const auto& [stage, ms] : r.timing_ms) j["timing_ms"][stage] = ms;
+  }
   if (!r.message.empty()) j["message"] = r.message;
   return j.dump(-1, ' ', false, Json::error_handler_t::replace);
 }
@@ -137,6 +150,12 @@ FrameResult ParseJsonLine(const std::string& line) {
                  frame.get<long long>() <= std::numeric_limits<int>::max(),
              "\"frame\" must be a non-negative integer");
   r.frame = frame.get<int>();
+  if (j.contains("timestamp_ns")) {
+    const Json& t = j.at("timestamp_ns");
+    CheckInput(t.is_number_integer() && t.get<long long>() >= 0,
+               "\"timestamp_ns\" must be a non-negative integer");
+    r.timestamp_ns = t.get<long long>();
+  }
   const std::string status = String(Require(j, "status"), "status");
   CheckInput(status == "ok" || status == "lost",
              "\"status\" must be \"ok\" or \"lost\", not \"" + status + "\"");
@@ -149,13 +168,19 @@ FrameResult ParseJsonLine(const std::string& line) {
     r.axis_in_left = cv::Vec3d(v[0], v[1], v[2]);
   if (auto v = OptionalArray(j, "box", 4); !v.empty())
     r.box_px = cv::Rect2d(v[0], v[1], v[2], v[3]);
-  r.confidence = Number(Require(j, "confidence"), "confidence");
+  if (j.contains("confidence")) r.confidence = Number(j.at("confidence"), "confidence");
   if (j.contains("sigma_px")) r.sigma_px = Number(j.at("sigma_px"), "sigma_px");
-  r.method = String(Require(j, "method"), "method");
-  const Json& timing = Require(j, "timing_ms");
-  CheckInput(timing.is_object(), "\"timing_ms\" must be an object");
-  for (const auto& [stage, ms] : timing.items()) {
-    r.timing_ms.emplace_back(stage, Number(ms, "timing_ms." + stage));
+  if (j.contains("latency_ms")) r.latency_ms = Number(j.at("latency_ms"), "latency_ms");
+  if (j.contains("method")) {
+    r.method = String(j.at("method"), "method");
+    CheckInput(!r.method.empty(), "\"method\" must not be empty");
+  }
+  if (j.contains("timing_ms")) {
+    const Json& timing = j.at("timing_ms");
+    CheckInput(timing.is_object(), "\"timing_ms\" must be an object");
+    for (const auto& [stage, ms] : timing.items()) {
+      r.timing_ms.emplace_back(stage, Number(ms, "timing_ms." + stage));
+    }
   }
   if (j.contains("message")) r.message = String(j.at("message"), "message");
   CheckFrameResult(r);
@@ -193,6 +218,7 @@ std::vector<FrameResult> ReadResults(const std::string& path, ReadReport* report
   CheckRegularFile(path, "results file");
   std::ifstream in(path);
   CheckInput(in.good(), path + ": cannot open results file");
+  const std::string default_method = std::filesystem::path(path).stem().string();
   std::vector<FrameResult> results;
   std::string line;
   for (int line_number = 1; std::getline(in, line); ++line_number) {
@@ -200,6 +226,7 @@ std::vector<FrameResult> ReadResults(const std::string& path, ReadReport* report
     if (report) ++report->lines;
     try {
       results.push_back(ParseJsonLine(line));
+      if (results.back().method.empty()) results.back().method = default_method;
     } catch (const InputError& e) {
       if (!report)
         throw InputError(path + ": line " + std::to_string(line_number) + ": " + e.what());

@@ -1,13 +1,19 @@
 // Per-frame results of the pipeline as JSON lines: one JSON object per frame on a line,
 //
-//   {"frame":0,"status":"ok","center_px":[u,v],"center_mm":[X,Y,Z],"axis":[ax,ay,az],
+//   {"frame":0,"timestamp_ns":t,"status":"ok","center_px":[u,v],"center_mm":[X,Y,Z],"axis":[ax,ay,az],
 //    "box":[x,y,w,h],"confidence":c,"sigma_px":s,"method":"...",
 //    "timing_ms":{"detect":..,"match":..,"total":..},"message":"..."}
 //
-// Required keys: frame (integer >= 0), status ("ok" or "lost"), confidence (in [0,1]),
-// method, timing_ms (object of non-negative numbers, kept in the order written). An "ok"
-// frame carries center_px; a "lost" frame carries none of center_px, center_mm, axis (never a
-// made-up value) and its message says why. Optional: center_mm, axis, box, sigma_px, message.
+// Required keys: frame (integer >= 0) and status ("ok" or "lost"). An "ok" frame carries
+// center_px; a "lost" frame carries none of center_px, center_mm, axis (never a made-up
+// value) and its message says why. Optional: latency_ms (>= 0, `drogue track --realtime`:
+// from the frame's arrival to its result), timestamp_ns (integer >= 0, of a recording
+// that has timestamps: dataset/recording.h), center_mm, axis, box, confidence (in [0,1]),
+// sigma_px, method, timing_ms (object of non-negative numbers, kept in the order written),
+// message. So the minimal line, which any other tool can write, is
+//   {"frame":0,"status":"ok","center_px":[u,v]}
+// The pipeline writes every key it has (method always; confidence, 0 when lost, and timing_ms
+// on every frame it ran).
 // Every number is finite (the writer never writes NaN; the reader rejects NaN/Infinity text).
 //
 // Conventions are those of camera/stereo_rig.h: center_px and box in raw (distorted) left
@@ -34,14 +40,16 @@ namespace drogue {
 
 struct FrameResult {
   int frame = 0;
+  std::optional<long long> timestamp_ns;  // of the frame's images, ns, when the input has one
   bool ok = false;                       // status "ok" (true) or "lost" (false)
   std::optional<cv::Point2d> center_px;  // raw left image, px
   std::optional<cv::Point3d> center_in_left_mm;
   std::optional<cv::Vec3d> axis_in_left;  // unit
   std::optional<cv::Rect2d> box_px;       // raw left image, px
-  double confidence = 0;                  // [0,1]
+  std::optional<double> confidence;       // [0,1]
   std::optional<double> sigma_px;         // predicted 1-sigma error per image axis, px
-  std::string method;
+  std::optional<double> latency_ms;       // live input: from the frame's arrival to its result
+  std::string method;                     // "" when a line has none (ReadResults fills it)
   std::vector<std::pair<std::string, double>> timing_ms;  // stage, ms; in order, "total" last
   std::string message;
 };
@@ -52,9 +60,10 @@ struct FrameResult {
 // size or a timing is negative.
 std::string ToJsonLine(const FrameResult& result);
 
-// Parses one line written by ToJsonLine. Throws InputError describing what is malformed
-// (not JSON, a number too large for a double, a missing or mistyped key, a number above
-// 1e9 in magnitude, a violated rule of ToJsonLine). Unknown keys are ignored.
+// Parses one line written by ToJsonLine or by any tool following the rules above. Throws
+// InputError describing what is malformed (not JSON, a number too large for a double, a
+// missing or mistyped key, a number above 1e9 in magnitude, a violated rule of ToJsonLine).
+// Unknown keys are ignored; absent optional keys stay empty.
 FrameResult ParseJsonLine(const std::string& line);
 
 // Writes results one line at a time, flushing every line, to a temporary file beside the path
@@ -90,7 +99,8 @@ struct ReadReport {
   std::vector<MalformedLine> malformed;  // lines that did not parse, in file order
 };
 
-// Reads a results file; blank lines are skipped. Malformed lines are recorded in `report`
+// Reads a results file; blank lines are skipped. A line without "method" gets the file's
+// name without its directory and last extension (runs/mine.jsonl: "mine"). Malformed lines are recorded in `report`
 // (with their line numbers) and left out of the returned results; if `report` is null the
 // first malformed line throws InputError naming the file and line instead. Throws InputError
 // naming the path if the file cannot be opened.

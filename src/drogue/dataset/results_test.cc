@@ -45,7 +45,7 @@ TEST(FrameResultJson, RoundTripsEveryFieldBitExact) {
   EXPECT_EQ(*out.center_in_left_mm, *in.center_in_left_mm);
   EXPECT_EQ(*out.axis_in_left, *in.axis_in_left);
   EXPECT_EQ(*out.box_px, *in.box_px);
-  EXPECT_EQ(out.confidence, in.confidence);
+  EXPECT_EQ(*out.confidence, *in.confidence);
   EXPECT_EQ(*out.sigma_px, *in.sigma_px);
   EXPECT_EQ(out.method, in.method);
   EXPECT_EQ(out.timing_ms, in.timing_ms);  // order kept: "total" stays last
@@ -111,9 +111,11 @@ TEST(FrameResultJson, ParserRejectsMalformedLines) {
       std::string(R"({"frame":1,"status":"ok","center_px":[1e300,2],)") + kTiming + "}",
       std::string(R"({"frame":1,"status":"ok","center_px":[1,"2"],)") + kTiming + "}",
       std::string(R"({"frame":1,"status":"lost","center_px":[1,2],)") + kTiming + "}",
-      R"({"frame":1,"status":"lost","method":"m","timing_ms":{}})",    // no confidence
-      R"({"frame":1,"status":"lost","confidence":1,"timing_ms":{}})",  // no method
-      R"({"frame":1,"status":"lost","confidence":1,"method":"m"})",    // no timing
+      R"({"frame":1,"status":"lost","confidence":"high"})",
+      R"({"frame":1,"status":"lost","method":""})",
+      R"({"frame":1,"status":"lost","method":3})",
+      R"({"frame":1,"status":"lost","timing_ms":[1]})",
+      R"({"frame":1,"status":"ok"})",  // the minimal ok line needs center_px
   };
   for (const std::string& line : bad) {
     EXPECT_THROW(ParseJsonLine(line), InputError) << line;
@@ -147,6 +149,35 @@ TEST(ResultsFile, WriterAndReaderRoundTripAndCountMalformedLinesByNumber) {
   EXPECT_EQ(report.malformed[0].line, 4);
   EXPECT_EQ(report.malformed[1].line, 5);
   EXPECT_THROW(ReadResults(path, nullptr), InputError);
+  std::filesystem::remove(path);
+}
+
+TEST(FrameResultJson, MinimalLinesOfAnotherToolParseWithOptionalFieldsEmpty) {
+  const FrameResult ok = ParseJsonLine(R"({"frame":4,"status":"ok","center_px":[10.5,-2]})");
+  EXPECT_EQ(ok.frame, 4);
+  EXPECT_TRUE(ok.ok);
+  EXPECT_EQ(*ok.center_px, cv::Point2d(10.5, -2));
+  EXPECT_FALSE(ok.confidence);
+  EXPECT_TRUE(ok.method.empty());
+  EXPECT_TRUE(ok.timing_ms.empty());
+  const FrameResult lost = ParseJsonLine(R"({"frame":5,"status":"lost"})");
+  EXPECT_FALSE(lost.ok);
+  EXPECT_FALSE(lost.center_px);
+  // Written back, the line stays minimal (no made-up confidence, method or timing).
+  EXPECT_EQ(ToJsonLine(ok), R"({"frame":4,"status":"ok","center_px":[10.5,-2.0]})");
+}
+
+TEST(ResultsFile, ALineWithoutMethodIsNamedAfterTheFile) {
+  const std::string path = TempPath("their_tool.v2.jsonl");
+  {
+    std::ofstream out(path);
+    out << R"({"frame":0,"status":"ok","center_px":[1,2]})" << "\n"
+        << R"({"frame":1,"status":"ok","center_px":[3,4],"method":"named"})" << "\n";
+  }
+  const std::vector<FrameResult> results = ReadResults(path, nullptr);
+  ASSERT_EQ(results.size(), 2u);
+  EXPECT_EQ(results[0].method, "drogue_results_test_their_tool.v2");
+  EXPECT_EQ(results[1].method, "named");
   std::filesystem::remove(path);
 }
 

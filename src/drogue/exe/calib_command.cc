@@ -25,6 +25,7 @@ using nlohmann::json;
 struct CalibArgs {
   std::string in_path;
   std::string extrinsics_path;
+  std::string right_path;  // ROS: the right camera_info
   std::string image_size;  // WxH, "" if not given
   std::string images_glob;
   std::string out_path;
@@ -35,7 +36,10 @@ struct CalibArgs {
 StereoRig LoadChecked(const CalibArgs& args) {
   std::optional<cv::Size> image_size;
   if (!args.image_size.empty()) image_size = ParseImageSize(args.image_size, "--image-size");
-  const StereoRig rig = LoadAnyCalibration(args.in_path, args.extrinsics_path, image_size);
+  CheckInput(args.extrinsics_path.empty() || args.right_path.empty(),
+             "--extrinsics and --right: give one (OpenCV stereo_calib's or ROS's second file)");
+  const StereoRig rig = LoadAnyCalibration(
+      args.in_path, args.right_path.empty() ? args.extrinsics_path : args.right_path, image_size);
   if (!args.images_glob.empty()) {
     const std::vector<std::string> paths = GlobSorted(args.images_glob);
     CheckInput(!paths.empty(), "--images '" + args.images_glob + "': no file matches");
@@ -134,12 +138,16 @@ void RunConvert(const CalibArgs& args) {
 void AddCalibInputOptions(CLI::App* sub, CalibArgs& args) {
   sub->add_option("FILE", args.in_path,
                   "Calibration file: the canonical YAML (K1 D1 K2 D2 R T image_width "
-                  "image_height), OpenCV stereo_calib's intrinsics.yml (M1 D1 M2 D2), or the "
-                  "MATLAB toolbox's Calib_Results_stereo.m; told apart by content")
+                  "image_height), OpenCV stereo_calib's intrinsics.yml (M1 D1 M2 D2), the "
+                  "MATLAB toolbox's Calib_Results_stereo.m, Kalibr's camchain.yaml or ROS "
+                  "camera_calibration's left camera_info (with --right); told apart by content")
       ->required();
   sub->add_option("--extrinsics", args.extrinsics_path,
                   "OpenCV stereo_calib's extrinsics.yml (R T) for an intrinsics.yml; T must be "
                   "in mm (run the sample with -s = square side in mm)");
+  sub->add_option("--right", args.right_path,
+                  "ROS camera_calibration's right camera_info YAML, for a left one (the "
+                  "baseline comes from its projection_matrix, metres)");
   sub->add_option("--image-size", args.image_size,
                   "Image size WxH, e.g. 1936x1456, for files that lack it (OpenCV's sample); "
                   "must agree with the file where it has one");
@@ -225,8 +233,9 @@ void AddCalibCommand(CLI::App& app) {
   auto convert_args = std::make_shared<CalibArgs>();
   CLI::App* convert = calib->add_subcommand(
       "convert",
-      "Reads a stereo calibration (canonical, OpenCV stereo_calib sample, or MATLAB "
-      "Calib_Results_stereo.m) and writes drogue's canonical YAML (image_width image_height "
+      "Reads a stereo calibration (canonical, OpenCV stereo_calib sample, MATLAB "
+      "Calib_Results_stereo.m, Kalibr camchain.yaml, or ROS camera_info left + --right) and "
+      "writes drogue's canonical YAML (image_width image_height "
       "K1 D1 K2 D2 R T, T in mm, X_right = R X_left + T). Prints one JSON line. A file with a "
       "missing or ill-formed entry, a wrong matrix size, a non-finite value or a non-positive "
       "focal length is refused with one line naming the file and the entry (exit 2).");

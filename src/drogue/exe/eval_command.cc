@@ -52,8 +52,10 @@ void AddEvalCommand(CLI::App& app) {
   CLI::App* sub = app.add_subcommand(
       "eval",
       "Measures results against a dataset's ground truth (the paper's section 3 protocol). "
-      "Joins FILE.jsonl (one JSON result per frame, as written by the pipeline) with "
-      "DIR/groundtruth.csv by frame and prints, per method in the file: frames, lost, RMS of "
+      "Joins FILE.jsonl (one JSON result per frame, as written by the pipeline or by any "
+      "tool: only frame, status and, for ok, center_px are required, e.g. "
+      "{\"frame\":0,\"status\":\"ok\",\"center_px\":[u,v]}; a line without method is "
+      "named after the file) with DIR/groundtruth.csv by frame and prints, per method in the file: frames, lost, RMS of "
       "the u and v pixel error, bias, mean/median/95th-percentile/max radial error (px); where "
       "results carry center_mm, the RMS 3D and Z (optical-axis) error (mm); where they carry "
       "sigma_px, RMS(per-axis error)/RMS(sigma_px) (1 = calibrated confidence); where they "

@@ -5,6 +5,7 @@
 #include <memory>
 #include <string>
 
+#include "drogue/camera/calibration_import.h"
 #include "drogue/camera/calibration_io.h"
 #include "drogue/util/image_io.h"
 #include "drogue/dataset/dataset.h"
@@ -22,14 +23,14 @@ namespace drogue {
 namespace {
 
 struct LocateArgs {
-  std::string calib, left, right, box, debug_dir;
+  std::string calib, calib_right, left, right, box, debug_dir;
   bool box_given = false;  // --box was given (an empty box is an error, not "no box")
   int frame = 0;
   LocateFlags flags;
 };
 
 void RunLocate(const LocateArgs& args) {
-  const StereoRig rig = ReadStereoRig(args.calib);
+  const StereoRig rig = LoadAnyCalibration(args.calib, args.calib_right);
   const cv::Mat left = ReadGrayImage(args.left);
   const cv::Mat right = ReadGrayImage(args.right);
   CheckImageSize(rig, left.size(), args.left);
@@ -59,7 +60,8 @@ void AddLocateCommand(CLI::App& app) {
       "its first frame: the detector's candidates verified by stages 2-3). Prints one JSON "
       "object in the results format (center_px in raw left pixels; status \"lost\" and no "
       "center when the method cannot decide).");
-  cmd->add_option("--calib", args->calib, "Calibration file (canonical YAML)")->required();
+  cmd->add_option("--calib", args->calib, kCalibHelp)->required();
+  cmd->add_option("--calib-right", args->calib_right, kCalibRightHelp);
   cmd->add_option("--left", args->left, "Left image")->required();
   cmd->add_option("--right", args->right, "Right image")->required();
   CLI::Option* box = cmd->add_option("--box", args->box,

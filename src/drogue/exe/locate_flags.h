@@ -11,6 +11,13 @@
 
 namespace drogue {
 
+// The help of --calib and --calib-right.
+inline constexpr const char* kCalibHelp =
+    "Calibration file: canonical YAML, OpenCV stereo_calib intrinsics, Calib_Results_stereo.m, "
+    "Kalibr camchain.yaml or ROS camera_info (left; with --calib-right)";
+inline constexpr const char* kCalibRightHelp =
+    "Second calibration file: ROS's right camera_info, or OpenCV stereo_calib's extrinsics";
+
 struct LocateFlags {
   LocateOptions options;
 

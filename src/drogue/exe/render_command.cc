@@ -7,7 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "drogue/camera/calibration_io.h"
+#include "drogue/camera/calibration_import.h"
 #include "drogue/dataset/dataset.h"
 #include "drogue/exe/commands.h"
 #include "drogue/exe/flag_checks.h"
@@ -38,7 +38,7 @@ void RunRender(const RenderArgs& args) {
     if (args.seed_given) scenario.seed = args.seed;
     if (!args.calib.empty()) {
       // The file's poses were checked against its own rig: check them again.
-      scenario.rig = ReadStereoRig(args.calib);
+      scenario.rig = LoadAnyCalibration(args.calib);
       std::vector<ScenarioFrame> kept;
       for (const ScenarioFrame& f : scenario.frames) {
         if (!f.drogue_visible ||
@@ -52,7 +52,7 @@ void RunRender(const RenderArgs& args) {
     }
   } else {
     scenario = MakeNamedScenario(args.scenario, args.seed,
-                                 args.calib.empty() ? PaperRig() : ReadStereoRig(args.calib));
+                                 args.calib.empty() ? PaperRig() : LoadAnyCalibration(args.calib));
   }
   const int num_frames = static_cast<int>(scenario.frames.size());
   CheckInput(num_frames > 0, (args.calib.empty() ? "--scenario " + args.scenario : "--calib " + args.calib) +
@@ -116,8 +116,8 @@ void AddRenderCommand(CLI::App& app) {
   file->excludes(scenario);
   cmd->add_option("--out", args->out, "Output dataset directory (created)")->required();
   cmd->add_option("--calib", args->calib,
-                  "Render with the rig of this canonical calibration file instead of the "
-                  "paper's rig (or the scenario file's)");
+                  "Render with the rig of this calibration file (any one-file format of "
+                  "`drogue calib convert`) instead of the paper's rig (or the scenario file's)");
   auto* seed = cmd->add_option("--seed", args->seed,
                                "Seed of the noise and of random scenario choices (default 1; a "
                                "scenario file's own seed otherwise)")

@@ -12,6 +12,7 @@ FrameResult ToFrameResult(const Locator& locator, int frame, const LocatedFrame&
   } else {
     result.frame = frame;
     result.method = locator.options().method;
+    result.confidence = 0;
     result.message = located.message;
   }
   // Per-stage times, stage 1 first; "total" covers them all.

@@ -151,6 +151,7 @@ FrameResult Locator::ToFrameResult(int frame, const LocateResult& located) const
   r.box_px = located.roi_box_raw_px;
   r.timing_ms = located.timing_ms;
   r.message = located.message;
+  r.confidence = 0;  // a lost frame's
   if (located.success) {
     r.ok = true;
     r.center_px = located.center.center_px;

@@ -1,16 +1,20 @@
 #include "drogue/pipeline/sequence.h"
 
 #include <algorithm>
+#include <chrono>
 
 #include <opencv2/imgproc.hpp>
 
 #include "drogue/camera/calibration_io.h"
 #include "drogue/util/error.h"
 #include "drogue/util/file.h"
+#include "drogue/util/parse_number.h"
 #include "drogue/util/statistics.h"
 
 namespace drogue {
 namespace {
+
+constexpr long long kMaxCameraDevice = 1023;
 
 // Median and 95th percentile; zeros for no times.
 StageTiming SummarizeTimes(const std::vector<double>& times_ms) {
@@ -31,6 +35,20 @@ void Filter(TemporalFilter& filter, const StereoRig& rig, FrameResult& result) {
   if (!state.accepted) result.message = "filter: measurement outside the gate";
 }
 
+// Opens a video file, a camera (a device number) or a GStreamer pipeline (text with '!').
+void OpenVideo(cv::VideoCapture& capture, const std::string& input) {
+  if (!input.empty() && input.find_first_not_of("0123456789") == std::string::npos) {
+    const int device = static_cast<int>(ParseInt(input, 0, kMaxCameraDevice, input + ": camera device"));
+    CheckInput(capture.open(device), input + ": cannot open camera device " + input);
+  } else if (input.find('!') != std::string::npos) {
+    CheckInput(capture.open(input, cv::CAP_GSTREAMER),
+               "'" + input + "': cannot open the GStreamer pipeline");
+  } else {
+    CheckRegularFile(input, "video file");
+    CheckInput(capture.open(input), input + ": cannot open video");
+  }
+}
+
 }  // namespace
 
 bool DatasetSource::Next(Dataset::Frame& frame) {
@@ -39,13 +57,19 @@ bool DatasetSource::Next(Dataset::Frame& frame) {
   return true;
 }
 
+bool RecordingSource::Next(Dataset::Frame& frame) {
+  if (next_ >= recording_.pairs.size()) return false;
+  const ImagePair& pair = recording_.pairs[next_];
+  frame = LoadFramePair(static_cast<int>(next_++), pair.left_path, pair.right_path, rig_);
+  frame.timestamp_ns = pair.timestamp_ns;
+  return true;
+}
+
 VideoPairSource::VideoPairSource(const StereoRig& rig, const std::string& left_path,
                                  const std::string& right_path)
     : rig_(rig), left_path_(left_path), right_path_(right_path) {
-  CheckRegularFile(left_path, "video file");
-  CheckRegularFile(right_path, "video file");
-  CheckInput(left_.open(left_path), left_path + ": cannot open video");
-  CheckInput(right_.open(right_path), right_path + ": cannot open video");
+  OpenVideo(left_, left_path);
+  OpenVideo(right_, right_path);
   const int left_count = static_cast<int>(left_.get(cv::CAP_PROP_FRAME_COUNT));
   const int right_count = static_cast<int>(right_.get(cv::CAP_PROP_FRAME_COUNT));
   if (left_count > 0 && right_count > 0) {
@@ -100,7 +124,8 @@ void StageTimes::Add(const std::vector<std::pair<std::string, double>>& timing_m
 
 std::vector<std::pair<std::string, StageTiming>> StageTimes::Summary() const {
   auto rank = [](const std::string& stage) {
-    return stage == "detect" ? 0 : stage == "track" ? 1 : stage == "retry" ? 2 : stage == "total" ? 4 : 3;
+    return stage == "detect" ? 0 : stage == "track" ? 1 : stage == "retry" ? 2 : stage == "total" ? 4
+         : stage == "latency" ? 5 : 3;
   };
   std::vector<std::pair<std::string, std::vector<double>>> ordered = times_ms_;
   std::stable_sort(ordered.begin(), ordered.end(),
@@ -133,11 +158,18 @@ SequenceSummary RunSequence(const SequenceOptions& options, FrameSource& source,
       result.message = frame.error;
       ++summary.unreadable;
     }
+    result.timestamp_ns = frame.timestamp_ns;
+    if (frame.captured) {
+      result.latency_ms = std::chrono::duration<double, std::milli>(
+                              std::chrono::steady_clock::now() - *frame.captured)
+                              .count();
+      times.Add({{"latency", *result.latency_ms}});
+    }
     result.method = options.locate.method + (filter ? "+kalman" : "");  // told apart in eval
     writer.Write(result);
     ++summary.frames;
     if (!result.ok) ++summary.lost;
-    if (on_frame) on_frame({summary.frames, source.num_frames(), frame.error});
+    if (on_frame) on_frame({summary.frames, source.num_frames(), frame.error, &frame, &result});
   }
   summary.timing = times.Summary();
   return summary;

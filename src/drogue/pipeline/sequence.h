@@ -11,6 +11,7 @@
 #include <opencv2/videoio.hpp>
 
 #include "drogue/dataset/dataset.h"
+#include "drogue/dataset/recording.h"
 #include "drogue/dataset/results.h"
 #include "drogue/pipeline/box_source.h"
 #include "drogue/pipeline/locator.h"
@@ -42,8 +43,9 @@ class DatasetSource : public FrameSource {
   std::size_t next_ = 0;
 };
 
-// Two synchronized videos (cv::VideoCapture), frames numbered from 0, converted to gray.
-// Throws InputError naming the file when a video cannot be opened. The stream ends when
+// Two synchronized videos (cv::VideoCapture), frames numbered from 0, converted to gray. Each
+// input is a video file, a camera device number ("0") or a GStreamer pipeline (any text with
+// '!', ending in appsink). Throws InputError naming the input when it cannot be opened. The stream ends when
 // either video ends (a length difference is reported by `length_message`).
 class VideoPairSource : public FrameSource {
  public:
@@ -62,6 +64,22 @@ class VideoPairSource : public FrameSource {
   int num_frames_ = -1;
   int next_ = 0;
   std::string length_message_;
+};
+
+// Image pairs listed in advance (dataset/recording.h: EuRoC/ASL, two shell patterns), frame
+// ids their indices, with their timestamps.
+class RecordingSource : public FrameSource {
+ public:
+  RecordingSource(const StereoRig& rig, Recording recording)
+      : rig_(rig), recording_(std::move(recording)) {}
+  const StereoRig& rig() const override { return rig_; }
+  int num_frames() const override { return static_cast<int>(recording_.pairs.size()); }
+  bool Next(Dataset::Frame& frame) override;
+
+ private:
+  StereoRig rig_;
+  Recording recording_;
+  std::size_t next_ = 0;
 };
 
 struct SequenceOptions {
@@ -85,7 +103,7 @@ class StageTimes {
   // Adds one frame's times (stage -> ms).
   void Add(const std::vector<std::pair<std::string, double>>& timing_ms);
   // Median and 95th percentile per stage in pipeline order: stage 1 (detect, track, retry)
-  // first, "total" last, the others in the order first seen.
+  // first, then the others in the order first seen, "total", and "latency" (realtime.h) last.
   std::vector<std::pair<std::string, StageTiming>> Summary() const;
 
  private:
@@ -105,6 +123,8 @@ struct SequenceProgress {
   int done = 0;              // frames finished
   int total = -1;            // frames in the stream, -1 when unknown
   std::string unreadable;    // why this frame could not be read ("" when it was read)
+  const Dataset::Frame* frame = nullptr;  // the frame just finished and its result
+  const FrameResult* result = nullptr;
 };
 
 // Runs the pipeline on every frame of `source`, stage 1 by `boxes`, writing one line per

@@ -7,6 +7,7 @@
 #include <optional>
 #include <sstream>
 
+#include "drogue/camera/calibration_import.h"
 #include "drogue/camera/calibration_io.h"
 #include "drogue/util/error.h"
 #include "drogue/util/file.h"
@@ -224,7 +225,7 @@ Scenario LoadScenarioFile(const std::string& path) {
     if (!calibration.empty() && !calibration.isNone()) {
       if (!calibration.isString()) r.Fail("calibration", "must be a file name");
       const std::filesystem::path file = static_cast<std::string>(calibration);
-      s.rig = ReadStereoRig(
+      s.rig = LoadAnyCalibration(
           (file.is_absolute() ? file : std::filesystem::path(path).parent_path() / file).string());
     }
     ReadModel(r, root["model"], &s.model);
