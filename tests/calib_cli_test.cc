@@ -82,6 +82,42 @@ TEST_F(CalibCli, BadFileExitsWithStatusTwoAndOneLineNamingFileAndVariable) {
   EXPECT_FALSE(fs::exists(Path("calib.yaml")));
 }
 
+// A parallel pair 200 mm apart (R = I): ROS puts -fx' * 0.2 m in the right P(0,3), Kalibr
+// -0.2 m in T_cn_cnm1; both give T = (-200, 0, 0) mm.
+TEST_F(CalibCli, ConvertsRosAndKalibrFilesOfAParallelPair) {
+  const auto ros = [](double tx) {
+    return "image_width: 640\nimage_height: 480\ncamera_name: cam\n"
+           "camera_matrix:\n  rows: 3\n  cols: 3\n  data: [500., 0., 319.5, 0., 500., 239.5, 0., 0., 1.]\n"
+           "distortion_model: plumb_bob\n"
+           "distortion_coefficients:\n  rows: 1\n  cols: 5\n  data: [0., 0., 0., 0., 0.]\n"
+           "rectification_matrix:\n  rows: 3\n  cols: 3\n  data: [1., 0., 0., 0., 1., 0., 0., 0., 1.]\n"
+           "projection_matrix:\n  rows: 3\n  cols: 4\n  data: [500., 0., 319.5, " +
+           std::to_string(tx) + ",\n         0., 500., 239.5, 0.,\n         0., 0., 1., 0.]\n";
+  };
+  std::ofstream(Path("left.yaml")) << ros(0);
+  std::ofstream(Path("right.yaml")) << ros(-500 * 0.2);
+  const std::string cam = "  camera_model: pinhole\n  intrinsics: [500, 500, 319.5, 239.5]\n"
+                          "  distortion_model: radtan\n  distortion_coeffs: [0, 0, 0, 0]\n"
+                          "  resolution: [640, 480]\n";
+  std::ofstream(Path("camchain.yaml"))
+      << "cam0:\n" << cam << "cam1:\n  T_cn_cnm1:\n  - [1, 0, 0, -0.2]\n  - [0, 1, 0, 0]\n"
+      << "  - [0, 0, 1, 0]\n  - [0, 0, 0, 1]\n" << cam;
+  for (const std::string& in : {"left.yaml --right " + Path("right.yaml"), std::string("camchain.yaml")}) {
+    const CommandRun convert = Drogue("calib convert " + Path(in) + " --out " + Path("c.yaml"));
+    ASSERT_EQ(convert.exit_code, 0) << convert.err;
+    const CommandRun show = Drogue("calib show --json " + Path("c.yaml"));
+    ASSERT_EQ(show.exit_code, 0) << show.err;
+    const nlohmann::json rig = nlohmann::json::parse(show.out);
+    EXPECT_NEAR(rig["T_mm"][0].get<double>(), -200, 1e-9) << in;
+    EXPECT_NEAR(rig["rotation_deg"].get<double>(), 0, 1e-9) << in;
+    EXPECT_EQ(rig["image_size"], nlohmann::json({640, 480}));
+  }
+  const CommandRun alone = Drogue("calib convert " + Path("left.yaml") + " --out " + Path("d.yaml"));
+  EXPECT_EQ(alone.exit_code, 2);
+  EXPECT_EQ(std::count(alone.err.begin(), alone.err.end(), '\n'), 1) << alone.err;
+  EXPECT_NE(alone.err.find("give the right camera's file too"), std::string::npos) << alone.err;
+}
+
 TEST_F(CalibCli, ImagesOfAnotherSizeThanTheCalibrationAreRefused) {
   const std::string image = std::string(DROGUE_OPENCV_SAMPLES_DIR) + "/left01.jpg";
   ASSERT_TRUE(fs::exists(image)) << image << " missing (package opencv-doc)";

@@ -40,7 +40,7 @@ void RunLocate(const LocateArgs& args) {
   LocatedFrame located;
   if (!args.box_given) {
     // No box: stage 1 as on the first frame of `drogue track` (verified detection).
-    located = StageOne(StageOneOptions{}).Locate(locator, {args.frame, left, right, ""});
+    located = StageOne(StageOneOptions{}).Locate(locator, {args.frame, left, right, "", {}, {}});
   } else {
     located.located = locator.Locate(
         left, right, ParseBox(args.box, rig.image_size, locator.options().roi.min_size_px));

@@ -57,7 +57,7 @@ RenderedFrame Render(int id, const cv::Vec3d& rim_center_in_left_mm) {
 // A frame of uniform gray: nothing for the detector to find.
 Dataset::Frame EmptyFrame(int id) {
   const cv::Size size = PaperRig().image_size;
-  return {id, cv::Mat(size, CV_8UC1, cv::Scalar(128)), cv::Mat(size, CV_8UC1, cv::Scalar(128)), ""};
+  return {id, cv::Mat(size, CV_8UC1, cv::Scalar(128)), cv::Mat(size, CV_8UC1, cv::Scalar(128)), "", {}, {}};
 }
 
 bool HasStage(const FrameResult& result, const std::string& stage) {
