@@ -12,9 +12,12 @@ option(DROGUE_WERROR "Treat compiler warnings as errors" OFF)
 option(DROGUE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(DROGUE_BUILD_TESTS "Build the unit and end-to-end tests" ON)
 option(DROGUE_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(DROGUE_BUILD_PYTHON "Build the Python module drogue (pybind11, numpy)" ON)
 
-find_package(OpenCV 4.6 REQUIRED COMPONENTS core imgproc imgcodecs videoio video calib3d features2d tracking
+# The same list is found again by the installed drogueConfig.cmake (cmake/install.cmake).
+set(DROGUE_OPENCV_COMPONENTS core imgproc imgcodecs videoio video calib3d features2d tracking
   xobjdetect ximgproc ml)
+find_package(OpenCV 4.6 REQUIRED COMPONENTS ${DROGUE_OPENCV_COMPONENTS})
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Ceres 2.1 REQUIRED)
 find_package(CLI11 REQUIRED)
@@ -25,6 +28,15 @@ if(DROGUE_BUILD_TESTS)
 endif()
 if(DROGUE_BUILD_BENCH)
   find_package(benchmark REQUIRED)
+endif()
+if(DROGUE_BUILD_PYTHON)
+  # Debian's interpreter (the one python3-numpy and python3-pytest install for), ahead of any
+  # other python3 on PATH.
+  if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python3 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
+  find_package(pybind11 2.10 CONFIG REQUIRED)
 endif()
 
 include(cmake/drogue_helpers.cmake)
@@ -51,6 +63,9 @@ add_subdirectory(src/drogue/sim)
 add_subdirectory(src/drogue/training)
 add_subdirectory(src/drogue/eval)
 add_subdirectory(src/drogue/exe)
+if(DROGUE_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
 if(DROGUE_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
@@ -58,6 +73,7 @@ if(DROGUE_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
 drogue_add_include_check()
+include(cmake/install.cmake)
 
 # `cmake --graphviz=drogue.dot build` draws the module graph (cmake/CMakeGraphVizOptions.cmake).
 configure_file(cmake/CMakeGraphVizOptions.cmake CMakeGraphVizOptions.cmake COPYONLY)

@@ -1,6 +1,7 @@
 # drogue_add_module(NAME SRCS a.cc b.cc DEPS drogue_x ...)
 # One static library per module, `drogue_NAME`, linked downward only: every drogue_x of DEPS
-# must be a module added before this one (the order of the top-level CMakeLists.txt).
+# must be a module added before this one (the order of the top-level CMakeLists.txt). The
+# modules are listed in the global property DROGUE_MODULES, for the install (cmake/install.cmake).
 function(drogue_add_module name)
   cmake_parse_arguments(ARG "" "" "SRCS;DEPS" ${ARGN})
   foreach(dep IN LISTS ARG_DEPS)
@@ -10,8 +11,12 @@ function(drogue_add_module name)
     endif()
   endforeach()
   add_library(drogue_${name} STATIC ${ARG_SRCS})
-  target_include_directories(drogue_${name} PUBLIC ${PROJECT_SOURCE_DIR}/src)
+  target_include_directories(drogue_${name} PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src>
+                                                   $<INSTALL_INTERFACE:include>)
   target_link_libraries(drogue_${name} PUBLIC ${ARG_DEPS})
+  # Position-independent, so that the Python extension module (python/) can link it.
+  set_target_properties(drogue_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  set_property(GLOBAL APPEND PROPERTY DROGUE_MODULES drogue_${name})
   drogue_set_warnings(drogue_${name})
   drogue_record_includes(drogue_${name} OWN ${name})
 endfunction()

@@ -8,6 +8,7 @@ packages=(
   libeigen3-dev libceres-dev
   libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  pybind11-dev python3-dev python3-numpy python3-pytest
   gnuplot-nox
 )
 missing=()

@@ -61,3 +61,13 @@ if(TARGET test_e2e_hostile_numbers)
   target_compile_definitions(test_e2e_hostile_numbers PRIVATE DROGUE_EXE="$<TARGET_FILE:drogue>"
     DROGUE_CAMERA_TESTDATA_DIR="${PROJECT_SOURCE_DIR}/src/drogue/camera/testdata")
 endif()
+
+# The installable package (cmake/install.cmake): install into a prefix under the build tree,
+# build the consumer project tests/install/ against it and run it on a smoke render of the
+# installed tool. The tolerance is locate_cli_test's kCenterTolerancePx (stage 1 and
+# stereo-model on a smoke frame).
+add_test(NAME e2e/install COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR}
+  -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_test
+  -DCONSUMER_DIR=${CMAKE_CURRENT_SOURCE_DIR}/install
+  -DLAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER} -DTOLERANCE_PX=0.2
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/install_test.cmake)

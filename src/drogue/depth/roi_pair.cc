@@ -12,7 +12,8 @@ namespace drogue {
 
 void RoiPairOptions::Check() const {
   CheckInput(min_depth_mm > 0, "roi: min_depth_mm must be positive");
-  CheckInput(max_depth_mm > min_depth_mm, "roi: max_depth_mm must exceed min_depth_mm");
+  CheckInput(max_depth_mm > min_depth_mm && std::isfinite(max_depth_mm),
+             "roi: max_depth_mm must be finite and exceed min_depth_mm");
   CheckInput(margin_px >= 0, "roi: margin_px must be non-negative");
   CheckInput(min_size_px >= 4, "roi: min_size_px must be at least 4");
 }

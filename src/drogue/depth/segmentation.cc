@@ -3,6 +3,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "drogue/util/error.h"
+#include "drogue/util/parse_number.h"
 
 namespace drogue {
 
@@ -11,6 +12,21 @@ void SegmentationOptions::Check() const {
              "segmentation: given_threshold must be a gray level in [0, 255]");
   CheckInput(blur_sigma_px >= 0, "segmentation: blur_sigma_px must be non-negative");
   CheckInput(dilate_px >= 0, "segmentation: dilate_px must be non-negative");
+}
+
+void SegmentationOptions::SetThreshold(const std::string& text, const std::string& what) {
+  if (text == "otsu") {
+    threshold = Threshold::kOtsu;
+  } else if (text == "none") {
+    threshold = Threshold::kNone;
+  } else {
+    try {
+      given_threshold = ParseDouble(text, what, 0, 255);
+    } catch (const InputError&) {
+      throw InputError(what + " '" + text + "': expected otsu, none or a gray level 0..255");
+    }
+    threshold = Threshold::kGiven;
+  }
 }
 
 SegmentationResult SegmentRingCone(const SegmentationOptions& options, const cv::Mat& roi_gray) {

@@ -23,6 +23,9 @@ struct SegmentationOptions {
   int dilate_px = 2;                       // the mask is grown by this much, px
 
   void Check() const;
+  // Sets threshold (and given_threshold) from "otsu", "none" or a gray level 0..255.
+  // Throws InputError naming `what` (the flag or field it came from) for anything else.
+  void SetThreshold(const std::string& text, const std::string& what);
 };
 
 struct SegmentationResult {

@@ -274,6 +274,13 @@ EvalReport Evaluate(const std::vector<GroundTruthRow>& ground_truth,
   return report;
 }
 
+EvalReport EvaluateFiles(const std::string& dataset_dir, const std::string& results_path) {
+  const std::vector<GroundTruthRow> truth = ReadGroundTruth(dataset_dir + "/groundtruth.csv");
+  ReadReport read_report;
+  const std::vector<FrameResult> results = ReadResults(results_path, &read_report);
+  return Evaluate(truth, results, read_report);
+}
+
 std::string FormatTable(const EvalReport& report) {
   const auto count = [](auto n) { return std::to_string(n); };
   using Row = std::pair<std::string, std::vector<std::string>>;

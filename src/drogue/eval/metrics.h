@@ -116,6 +116,11 @@ struct EvalReport {
 EvalReport Evaluate(const std::vector<GroundTruthRow>& ground_truth,
                     const std::vector<FrameResult>& results, const ReadReport& read_report);
 
+// Evaluate on files: DATASET_DIR/groundtruth.csv and a results file (malformed lines are
+// reported in the EvalReport, not thrown). Throws InputError naming a file that cannot be
+// read.
+EvalReport EvaluateFiles(const std::string& dataset_dir, const std::string& results_path);
+
 // A human-readable table: a line of totals (ground-truth frames, result lines, malformed
 // lines), then one column per method and one row per figure ("-" where absent), in groups
 // (counts; pixel errors; mm and sigma; axis; stage 1) parted by blank lines. The malformed

@@ -4,8 +4,6 @@
 #include <memory>
 #include <string>
 
-#include "drogue/dataset/groundtruth.h"
-#include "drogue/dataset/results.h"
 #include "drogue/eval/metrics.h"
 #include "drogue/exe/commands.h"
 
@@ -19,10 +17,7 @@ struct EvalArgs {
 };
 
 void RunEval(const EvalArgs& args) {
-  const std::vector<GroundTruthRow> truth = ReadGroundTruth(args.dir + "/groundtruth.csv");
-  ReadReport read_report;
-  const std::vector<FrameResult> results = ReadResults(args.results_path, &read_report);
-  const EvalReport report = Evaluate(truth, results, read_report);
+  const EvalReport report = EvaluateFiles(args.dir, args.results_path);
   for (const MalformedLine& bad : report.malformed) {
     std::fprintf(stderr, "drogue eval: %s: line %d: malformed: %s\n", args.results_path.c_str(),
                  bad.line, bad.message.c_str());

@@ -1,6 +1,5 @@
 #include "drogue/exe/locate_flags.h"
 
-#include <cmath>
 #include <sstream>
 
 #include "drogue/exe/flag_checks.h"
@@ -30,21 +29,7 @@ void LocateFlags::Add(CLI::App& cmd) {
       ->capture_default_str();
   cmd.add_option_function<std::string>(
          "--threshold",
-         [this](const std::string& t) {
-           using T = SegmentationOptions::Threshold;
-           if (t == "otsu") {
-             options.segmentation.threshold = T::kOtsu;
-           } else if (t == "none") {
-             options.segmentation.threshold = T::kNone;
-           } else {
-             options.segmentation.threshold = T::kGiven;
-             try {
-               options.segmentation.given_threshold = ParseDouble(t, "--threshold", 0, 255);
-             } catch (const InputError&) {
-               throw InputError("--threshold '" + t + "': expected otsu, none or a gray level 0..255");
-             }
-           }
-         },
+         [this](const std::string& t) { options.segmentation.SetThreshold(t, "--threshold"); },
          "Segmentation threshold t of the ring cone: otsu (default), none, or a gray level");
   cmd.add_option("--min-depth", options.roi.min_depth_mm, "Nearest drogue depth searched, mm")
       ->check(NumberIn(1, kMaxDepthMm))
@@ -75,15 +60,8 @@ cv::Rect2d ParseBox(const std::string& text, cv::Size image_size, double min_siz
                       comma == ',' && (in >> v[2] >> comma) && comma == ',' && (in >> v[3]) &&
                       (in >> std::ws).eof();
   CheckInput(parsed, "--box '" + text + "': expected x,y,w,h");
-  for (double x : v) CheckInput(std::isfinite(x), "--box '" + text + "': non-finite value");
-  CheckInput(v[2] >= min_size_px && v[3] >= min_size_px,
-             "--box '" + text + "': too small (width and height must be at least " +
-                 std::to_string(static_cast<int>(min_size_px)) + " px)");
   const cv::Rect2d box(v[0], v[1], v[2], v[3]);
-  CheckInput(box.x >= 0 && box.y >= 0 && box.br().x <= image_size.width &&
-                 box.br().y <= image_size.height,
-             "--box '" + text + "': outside the " + std::to_string(image_size.width) + "x" +
-                 std::to_string(image_size.height) + " image");
+  CheckBox(box, image_size, min_size_px, "--box '" + text + "'");
   return box;
 }
 

@@ -2,16 +2,14 @@
 #include <cstdio>
 #include <ctime>
 #include <memory>
-#include <set>
+#include <optional>
 #include <string>
 
 #include <nlohmann/json.hpp>
 
 #include "drogue/camera/calibration_io.h"
-#include "drogue/dataset/dataset.h"
 #include "drogue/exe/commands.h"
 #include "drogue/exe/flag_checks.h"
-#include "drogue/sim/scenario_file.h"
 #include "drogue/sim/scenario_library.h"
 #include "drogue/util/error.h"
 #include "drogue/util/progress.h"
@@ -32,46 +30,21 @@ struct RenderArgs {
 void RunRender(const RenderArgs& args) {
   const Timer total;
   const std::clock_t cpu_start = std::clock();
-  Scenario scenario;
-  if (!args.scenario_file.empty()) {
-    scenario = LoadScenarioFile(args.scenario_file);
-    if (args.seed_given) scenario.seed = args.seed;
-    if (!args.calib.empty()) {
-      // The file's poses were checked against its own rig: check them again.
-      scenario.rig = ReadStereoRig(args.calib);
-      std::vector<ScenarioFrame> kept;
-      for (const ScenarioFrame& f : scenario.frames) {
-        if (!f.drogue_visible ||
-            ProjectDrogueBoxes(scenario.rig, scenario.model, f.pose).inside_images) {
-          kept.push_back(f);
-        } else {
-          ++scenario.skipped_frames;
-        }
-      }
-      scenario.frames = kept;
-    }
-  } else {
-    scenario = MakeNamedScenario(args.scenario, args.seed,
-                                 args.calib.empty() ? PaperRig() : ReadStereoRig(args.calib));
-  }
+  const Scenario scenario = SelectScenario(
+      args.scenario, args.scenario_file,
+      args.seed_given ? std::optional<std::uint64_t>(args.seed) : std::nullopt,
+      args.calib.empty() ? std::nullopt : std::optional<StereoRig>(ReadStereoRig(args.calib)));
   const int num_frames = static_cast<int>(scenario.frames.size());
   CheckInput(num_frames > 0, (args.calib.empty() ? "--scenario " + args.scenario : "--calib " + args.calib) +
                                  ": no frame of scenario " + scenario.name +
                                  " puts the drogue inside both images");
 
-  DatasetWriter writer(args.out, scenario.rig);
   Progress progress("render " + scenario.name, num_frames);
-  double render_ms = 0;
-  std::set<std::string> notes;
-  for (int i = 0; i < num_frames; ++i) {
-    const Timer timer;
-    const StereoFrame frame = RenderScenarioFrame(scenario, i);
-    render_ms += timer.ElapsedMs();
-    writer.Add(i, frame.left, frame.right, frame.ground_truth);
-    if (notes.insert(frame.message).second) std::fprintf(stderr, "render: %s\n", frame.message.c_str());
-    progress.Update(i + 1);
-  }
-  writer.Finish();
+  const RenderSummary rendered =
+      RenderDataset(scenario, args.out, [&](int done, const std::string& note) {
+        if (!note.empty()) std::fprintf(stderr, "render: %s\n", note.c_str());
+        progress.Update(done);
+      });
   progress.Finish();
   const nlohmann::json summary = {
       {"scenario", scenario.name},
@@ -80,11 +53,11 @@ void RunRender(const RenderArgs& args) {
       {"skipped_frames", scenario.skipped_frames},
       {"seed", scenario.seed},
       {"image_size", {scenario.rig.image_size.width, scenario.rig.image_size.height}},
-      {"seconds_per_pair", render_ms / 1000 / num_frames},
+      {"seconds_per_pair", rendered.render_ms / 1000 / num_frames},
       {"seconds_total", total.ElapsedMs() / 1000},
       // All threads' CPU time: on a loaded machine wall time says little about the work.
       {"cpu_seconds_total", static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC},
-      {"backgrounds", std::vector<std::string>(notes.begin(), notes.end())}};
+      {"backgrounds", rendered.notes}};
   std::printf("%s\n", summary.dump().c_str());
 }
 

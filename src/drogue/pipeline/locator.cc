@@ -61,6 +61,20 @@ void LocateOptions::Check() const {
              "LocateOptions.depth_hint_tolerance must be positive");
 }
 
+void CheckBox(const cv::Rect2d& box, cv::Size image_size, double min_size_px,
+              const std::string& what) {
+  for (double x : {box.x, box.y, box.width, box.height}) {
+    CheckInput(std::isfinite(x), what + ": non-finite value");
+  }
+  CheckInput(box.width >= min_size_px && box.height >= min_size_px,
+             what + ": too small (width and height must be at least " +
+                 std::to_string(static_cast<int>(min_size_px)) + " px)");
+  CheckInput(box.x >= 0 && box.y >= 0 && box.br().x <= image_size.width &&
+                 box.br().y <= image_size.height,
+             what + ": outside the " + std::to_string(image_size.width) + "x" +
+                 std::to_string(image_size.height) + " image");
+}
+
 Locator::Locator(const LocateOptions& options, const StereoRig& rig)
     : options_(options), rig_(rig), rect_(ComputeRectification(rig)) {
   options_.Check();

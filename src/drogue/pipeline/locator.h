@@ -68,6 +68,11 @@ struct LocateResult {
   std::vector<std::pair<std::string, double>> timing_ms;  // stage -> ms, "total" last
 };
 
+// Throws InputError naming `what` unless the box (raw left px) has finite values, lies inside
+// an image of `image_size` and is at least `min_size_px` wide and high.
+void CheckBox(const cv::Rect2d& box, cv::Size image_size, double min_size_px,
+              const std::string& what);
+
 class Locator {
  public:
   // Checks the options and the rig and rectifies the rig once (with the whole images'

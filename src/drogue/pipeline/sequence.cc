@@ -110,37 +110,48 @@ std::vector<std::pair<std::string, StageTiming>> StageTimes::Summary() const {
   return summary;
 }
 
+SequenceRunner::SequenceRunner(const SequenceOptions& options, const StereoRig& rig,
+                               BoxSource& boxes)
+    : options_(options), locator_(options.locate, rig), boxes_(boxes) {
+  options_.Check();  // the locator checked options.locate already
+  if (options_.filter) filter_.emplace(options_.filter_options);
+}
+
+FrameResult SequenceRunner::Process(const Dataset::Frame& frame) {
+  FrameResult result;
+  if (frame.error.empty()) {
+    const LocatedFrame located = boxes_.Locate(locator_, frame);
+    if (located.detector_ran) ++summary_.detections;
+    result = ToFrameResult(locator_, frame.id, located);
+    if (filter_) Filter(*filter_, locator_.rig(), result);
+    times_.Add(result.timing_ms);
+  } else {
+    result.frame = frame.id;
+    result.message = frame.error;
+    ++summary_.unreadable;
+  }
+  result.method = options_.locate.method + (filter_ ? "+kalman" : "");  // told apart in eval
+  ++summary_.frames;
+  if (!result.ok) ++summary_.lost;
+  return result;
+}
+
+SequenceSummary SequenceRunner::Summary() const {
+  SequenceSummary summary = summary_;
+  summary.timing = times_.Summary();
+  return summary;
+}
+
 SequenceSummary RunSequence(const SequenceOptions& options, FrameSource& source,
                             BoxSource& boxes, ResultsWriter& writer,
                             const std::function<void(const SequenceProgress&)>& on_frame) {
-  options.Check();
-  const Locator locator(options.locate, source.rig());
-  std::optional<TemporalFilter> filter;
-  if (options.filter) filter.emplace(options.filter_options);
-  SequenceSummary summary;
-  StageTimes times;
+  SequenceRunner runner(options, source.rig(), boxes);
   Dataset::Frame frame;
   while (source.Next(frame)) {
-    FrameResult result;
-    if (frame.error.empty()) {
-      const LocatedFrame located = boxes.Locate(locator, frame);
-      if (located.detector_ran) ++summary.detections;
-      result = ToFrameResult(locator, frame.id, located);
-      if (filter) Filter(*filter, source.rig(), result);
-      times.Add(result.timing_ms);
-    } else {
-      result.frame = frame.id;
-      result.message = frame.error;
-      ++summary.unreadable;
-    }
-    result.method = options.locate.method + (filter ? "+kalman" : "");  // told apart in eval
-    writer.Write(result);
-    ++summary.frames;
-    if (!result.ok) ++summary.lost;
-    if (on_frame) on_frame({summary.frames, source.num_frames(), frame.error});
+    writer.Write(runner.Process(frame));
+    if (on_frame) on_frame({runner.frames(), source.num_frames(), frame.error});
   }
-  summary.timing = times.Summary();
-  return summary;
+  return runner.Summary();
 }
 
 }  // namespace drogue

@@ -5,6 +5,7 @@
 
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -105,6 +106,31 @@ struct SequenceProgress {
   int done = 0;              // frames finished
   int total = -1;            // frames in the stream, -1 when unknown
   std::string unreadable;    // why this frame could not be read ("" when it was read)
+};
+
+// The per-frame loop of RunSequence, one frame at a time: stage 1 by `boxes` (which must
+// outlive the runner), stages 2-3, the temporal filter, and the run's counts and times.
+class SequenceRunner {
+ public:
+  // Checks the options (InputError naming the field) and the rig.
+  SequenceRunner(const SequenceOptions& options, const StereoRig& rig, BoxSource& boxes);
+
+  // The results line of one frame; a frame with an error (Dataset::Frame::error) is lost
+  // with it as the message.
+  FrameResult Process(const Dataset::Frame& frame);
+  // The frames processed so far.
+  SequenceSummary Summary() const;
+  int frames() const { return summary_.frames; }
+
+  const Locator& locator() const { return locator_; }
+
+ private:
+  SequenceOptions options_;
+  Locator locator_;
+  BoxSource& boxes_;
+  std::optional<TemporalFilter> filter_;
+  SequenceSummary summary_;  // without its timing, which times_ gives
+  StageTimes times_;
 };
 
 // Runs the pipeline on every frame of `source`, stage 1 by `boxes`, writing one line per

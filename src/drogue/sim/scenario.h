@@ -9,6 +9,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -45,5 +46,20 @@ struct Scenario {
 // Renders frame `index` of the scenario (background from the frame's options, sensor
 // applied with scenario.seed and frame = index); ground_truth->frame = index.
 StereoFrame RenderScenarioFrame(const Scenario& scenario, int index);
+
+struct RenderSummary {
+  int frames = 0;
+  double render_ms = 0;            // spent in RenderScenarioFrame, all frames
+  std::vector<std::string> notes;  // the distinct frame messages (backgrounds used), sorted
+};
+
+// Renders every frame of the scenario into the dataset directory `out_dir`
+// (dataset/dataset.h's DatasetWriter: the directory is replaced whole, only on success).
+// `on_frame(done, note)` is called after each frame, `note` being its message when no frame
+// before had it ("" otherwise). Throws InputError when the scenario has no frame or
+// `out_dir` cannot be written.
+RenderSummary RenderDataset(
+    const Scenario& scenario, const std::string& out_dir,
+    const std::function<void(int done, const std::string& note)>& on_frame = {});
 
 }  // namespace drogue

@@ -5,6 +5,7 @@
 #include <map>
 #include <random>
 
+#include "drogue/sim/scenario_file.h"
 #include "drogue/util/error.h"
 
 namespace drogue {
@@ -263,6 +264,37 @@ Scenario MakeNamedScenario(const std::string& name, std::uint64_t seed, const St
   defaults.background.brightness = 0.8;
   Builder builder(&scenario, defaults);
   it->second(builder, rng);
+  return scenario;
+}
+
+namespace {
+
+// Puts the scenario on another rig: its frames whose drogue is no longer inside both images
+// of `rig` are dropped and counted in skipped_frames (a scenario file's poses were checked
+// against the file's own rig).
+void ReplaceRig(Scenario& scenario, const StereoRig& rig) {
+  scenario.rig = rig;
+  std::vector<ScenarioFrame> kept;
+  for (const ScenarioFrame& f : scenario.frames) {
+    if (!f.drogue_visible ||
+        ProjectDrogueBoxes(rig, scenario.model, f.pose, kScenarioInsideMarginPx).inside_images) {
+      kept.push_back(f);
+    } else {
+      ++scenario.skipped_frames;
+    }
+  }
+  scenario.frames = kept;
+}
+
+}  // namespace
+
+Scenario SelectScenario(const std::string& name, const std::string& file,
+                        const std::optional<std::uint64_t>& seed,
+                        const std::optional<StereoRig>& rig) {
+  if (file.empty()) return MakeNamedScenario(name, seed.value_or(1), rig.value_or(PaperRig()));
+  Scenario scenario = LoadScenarioFile(file);
+  if (seed) scenario.seed = *seed;
+  if (rig) ReplaceRig(scenario, *rig);
   return scenario;
 }
 

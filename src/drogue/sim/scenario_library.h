@@ -53,6 +53,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -68,5 +69,13 @@ inline constexpr double kPaperLikeWallTextureAlbedo = 0.12;  // albedo units
 Scenario MakeNamedScenario(const std::string& name, std::uint64_t seed = 1,
                            const StereoRig& rig = PaperRig());
 std::vector<std::string> NamedScenarioNames();
+
+// The scenario of a render: the scenario file `file` (sim/scenario_file.h) when not empty,
+// else the named scenario `name`. `seed` and `rig`, when given, replace the file's own (its
+// frames whose drogue is not inside both images of the new rig are dropped and counted in
+// skipped_frames) or the named scenario's defaults (1 and PaperRig()).
+Scenario SelectScenario(const std::string& name, const std::string& file,
+                        const std::optional<std::uint64_t>& seed,
+                        const std::optional<StereoRig>& rig);
 
 }  // namespace drogue

@@ -1,0 +1,18 @@
+# The Python module `drogue` (pybind11): build/python/drogue.cpython-*.so, imported with
+# PYTHONPATH=build/python. A leaf like exe/: it links the run-time pipeline, the simulator
+# and the evaluation.
+pybind11_add_module(drogue_python MODULE NO_EXTRAS drogue_module.cc)
+set_target_properties(drogue_python PROPERTIES OUTPUT_NAME drogue
+  LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python)
+target_link_libraries(drogue_python PRIVATE drogue_eval drogue_sim drogue_pipeline drogue_dataset
+  drogue_center drogue_camera drogue_util glog::glog)
+drogue_set_warnings(drogue_python)
+drogue_record_includes(drogue_python OWN python)
+
+# pytest on the module, from ctest (tests/test_drogue.py renders its own small datasets).
+if(DROGUE_BUILD_TESTS)
+  add_test(NAME python/bindings
+    COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests)
+  set_tests_properties(python/bindings PROPERTIES
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;DROGUE_EXE=$<TARGET_FILE:drogue>")
+endif()
