@@ -2,9 +2,10 @@
 #       -DTOLERANCE_PX=t -P install_test.cmake
 #
 # The installable package end to end: `cmake --install BUILD_DIR` into WORK_DIR/prefix,
-# the consumer project CONSUMER_DIR configured and built against that prefix alone, a smoke
-# dataset rendered by the installed `drogue`, and the consumer run on it (it checks its
-# center against the ground truth within TOLERANCE_PX).
+# the consumer project CONSUMER_DIR configured and built against that prefix alone and run
+# (it renders a smoke dataset and checks its center against the ground truth within
+# TOLERANCE_PX), then the installed `drogue locate` on the same frame, which must give the
+# same center: the same code on the same pixels.
 cmake_minimum_required(VERSION 3.25)
 
 function(run)
@@ -26,6 +27,16 @@ endif()
 run(${CMAKE_COMMAND} -S "${CONSUMER_DIR}" -B "${WORK_DIR}/build" -DCMAKE_BUILD_TYPE=Release
     "-DCMAKE_PREFIX_PATH=${prefix}" ${launcher})
 run(${CMAKE_COMMAND} --build "${WORK_DIR}/build")
-run("${prefix}/bin/drogue" render --scenario smoke --out "${WORK_DIR}/smoke")
-run("${WORK_DIR}/build/locate_first_frame" "${WORK_DIR}/smoke" ${TOLERANCE_PX})
-message(STATUS "installed package: consumer's result ${run_out}")
+set(smoke "${WORK_DIR}/smoke")
+run("${WORK_DIR}/build/locate_first_frame" "${smoke}" ${TOLERANCE_PX})
+set(consumer "${run_out}")
+run("${prefix}/bin/drogue" locate --calib "${smoke}/calib.yaml" --left "${smoke}/left/000000.png"
+    --right "${smoke}/right/000000.png")
+foreach(i 0 1)
+  string(JSON expected GET "${consumer}" center_px ${i})
+  string(JSON found GET "${run_out}" center_px ${i})
+  if(NOT expected STREQUAL found)
+    message(FATAL_ERROR "the consumer found\n${consumer}the installed drogue locate\n${run_out}")
+  endif()
+endforeach()
+message(STATUS "installed package: ${consumer}")
