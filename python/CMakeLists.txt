@@ -9,10 +9,11 @@ target_link_libraries(drogue_python PRIVATE drogue_eval drogue_sim drogue_pipeli
 drogue_set_warnings(drogue_python)
 drogue_record_includes(drogue_python OWN python)
 
-# pytest on the module, from ctest (tests/test_drogue.py renders its own small datasets).
+# pytest on the module, from ctest (tests/test_drogue.py renders its own small datasets);
+# nothing is written into the source tree (no .pytest_cache, no __pycache__).
 if(DROGUE_BUILD_TESTS)
   add_test(NAME python/bindings
     COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests)
   set_tests_properties(python/bindings PROPERTIES
-    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;DROGUE_EXE=$<TARGET_FILE:drogue>")
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;DROGUE_EXE=$<TARGET_FILE:drogue>")
 endif()

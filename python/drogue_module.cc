@@ -6,8 +6,12 @@
 // their columns are not contiguous). Results are dicts with the keys of the results format
 // (dataset/results.h), made from the same JSON line the command prints. InputError becomes
 // ValueError with our message; any other library error RuntimeError.
+#include <algorithm>
+#include <cstdint>
 #include <optional>
 #include <string>
+#include <tuple>
+#include <utility>
 
 #include <glog/logging.h>
 #include <pybind11/numpy.h>
@@ -316,7 +320,8 @@ PYBIND11_MODULE(drogue, m) {
   py::class_<PyPipeline>(m, "Pipeline",
                          "The per-frame loop of `drogue track` (pipeline/sequence.h): detection "
                          "when not tracking, KCF tracking, stages 2-3 verifying every box, the "
-                         "optional temporal filter.")
+                         "optional temporal filter. Stateful: feed it the frames of one stream in "
+                         "order, from one thread at a time.")
       .def(py::init<const StereoRig&, const std::string&, const std::string&, const py::kwargs&>(),
            py::arg("rig"), py::arg("method") = "stereo-model", py::arg("filter") = "none",
            "Pipeline(rig, method='stereo-model', filter='none', **options): filter 'kalman' "
