@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "drogue/depth/depth_map.h"
+#include "drogue/util/error.h"
 
 namespace drogue {
 namespace {
@@ -87,6 +88,28 @@ TEST(Segmentation, GivesDepthOnlyToTheRingPixels) {
   EXPECT_EQ(wrong, 0);
   EXPECT_EQ(depth.num_outside_mask + static_cast<int>(depth.points.size()),
             kRoiSize * kRoiSize);
+}
+
+TEST(Segmentation, SetThresholdTakesOtsuNoneOrAGrayLevelAndRefusesAnythingElse) {
+  using T = SegmentationOptions::Threshold;
+  SegmentationOptions options;
+  options.SetThreshold("none", "t");
+  EXPECT_EQ(options.threshold, T::kNone);
+  options.SetThreshold("40.5", "t");
+  EXPECT_EQ(options.threshold, T::kGiven);
+  EXPECT_EQ(options.given_threshold, 40.5);
+  options.SetThreshold("otsu", "t");
+  EXPECT_EQ(options.threshold, T::kOtsu);
+  for (const std::string bad : {"", "256", "0x20", "40px", "Otsu"}) {
+    try {
+      options.SetThreshold(bad, "--threshold");
+      ADD_FAILURE() << "accepted '" << bad << "'";
+    } catch (const InputError& e) {
+      EXPECT_EQ(std::string(e.what()),
+                "--threshold '" + bad + "': expected otsu, none or a gray level 0..255");
+    }
+  }
+  EXPECT_EQ(options.threshold, T::kOtsu);  // a refused value changes nothing
 }
 
 }  // namespace
