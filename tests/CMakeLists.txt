@@ -69,3 +69,13 @@ if(TARGET test_e2e_track_inputs)
   add_dependencies(test_e2e_track_inputs drogue)
   target_compile_definitions(test_e2e_track_inputs PRIVATE DROGUE_EXE="$<TARGET_FILE:drogue>")
 endif()
+
+# The installable package (cmake/install.cmake): install into a prefix under the build tree,
+# build the consumer project tests/install/ against it and run it on a smoke render of the
+# installed tool. The tolerance is locate_cli_test's kCenterTolerancePx (stage 1 and
+# stereo-model on a smoke frame).
+add_test(NAME e2e/install COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR}
+  -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_test
+  -DCONSUMER_DIR=${CMAKE_CURRENT_SOURCE_DIR}/install
+  -DLAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER} -DTOLERANCE_PX=0.2
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/install_test.cmake)
