@@ -12,6 +12,7 @@ option(DROGUE_WERROR "Treat compiler warnings as errors" OFF)
 option(DROGUE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(DROGUE_BUILD_TESTS "Build the unit and end-to-end tests" ON)
 option(DROGUE_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(DROGUE_FUZZ "Build the libFuzzer targets of fuzz/ (clang only; scripts/fuzz.sh)" OFF)
 
 find_package(OpenCV 4.6 REQUIRED COMPONENTS core imgproc imgcodecs videoio video calib3d features2d tracking
   xobjdetect ximgproc ml)
@@ -28,6 +29,17 @@ if(DROGUE_BUILD_BENCH)
 endif()
 
 include(cmake/drogue_helpers.cmake)
+
+# Fuzzing: every file instrumented for libFuzzer's coverage and checked by ASan and UBSan
+# (UB aborts, so libFuzzer sees it as a crash); fuzz/ adds libFuzzer's main to its targets.
+if(DROGUE_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "DROGUE_FUZZ needs clang (-DCMAKE_CXX_COMPILER=clang++)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+    -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 # Where tests find committed assets and OpenCV's sample data.
 set(DROGUE_DATA_DIR "${PROJECT_SOURCE_DIR}/data")
@@ -56,6 +68,9 @@ if(DROGUE_BUILD_TESTS)
 endif()
 if(DROGUE_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(DROGUE_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 drogue_add_include_check()
 

@@ -154,6 +154,20 @@ TEST_F(HostileNumbers, FlagsOutOfRangeOrEmptyAreRefusedNamingTheFlag) {
   const std::string pair = " --calib " + calib + " --left " + drogue::FramePath(data, "left", 0) +
                            " --right " + drogue::FramePath(data, "right", 0);
   ExpectOneErrorLine(RunDrogue("locate" + pair + " --box ''"), {"--box '': expected x,y,w,h"});
+  for (const std::string box : {"0x10,1,40,40", "1,1,40,40,", "1,1,40,40xyz", "1, 1,40,40"}) {
+    ExpectOneErrorLine(RunDrogue("locate" + pair + " --box '" + box + "'"),
+                       {"--box '" + box + "': expected x,y,w,h"});
+  }
+  ExpectOneErrorLine(RunDrogue("locate" + pair + " --box 1,1,40,40 --method bogus"),
+                     {"--method: expected one of stereo-model", "got 'bogus'"});
+  ExpectOneErrorLine(RunDrogue("track " + data + " --loop 0 --out " + (dir_ / "r.jsonl").string()),
+                     {"--loop: expected an integer in [1, 1000000], got '0'"});
+  ExpectOneErrorLine(RunDrogue("train-detector --positives 1e9 --out " + (dir_ / "m.yaml").string()),
+                     {"--positives: expected an integer in [1, 100000], got '1e9'"});
+  ExpectOneErrorLine(RunDrogue("train-detector --trees -3 --out " + (dir_ / "m.yaml").string()),
+                     {"--trees: expected an integer in [1, 10000], got '-3'"});
+  EXPECT_FALSE(fs::exists(dir_ / "r.jsonl"));
+  EXPECT_FALSE(fs::exists(dir_ / "m.yaml"));
   const CommandRun features = RunDrogue("locate" + pair + " --box 1,1,40,40 --features 0");
   ExpectOneErrorLine(features, {"--features: expected an integer in [1, 1000000], got '0'"});
   EXPECT_EQ(features.err.find("FeatureMatchOptions"), std::string::npos) << features.err;

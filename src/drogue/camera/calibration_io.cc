@@ -30,6 +30,45 @@ cv::Mat ReadMatrix(const cv::FileStorage& fs, const std::string& path, const std
   return m;
 }
 
+// Refuses the YAML layouts on which OpenCV 4.6's parser never returns: when the top-level
+// collection ends before the end of the file it skips three characters (a `---` or `...`
+// assumed) and then spins on any `-` that does not begin `---` (an indented top-level list
+// followed by a line "x  - 2", or "...", then "- x"). drogue's files are one document whose
+// top level is a map at column 0, which ends only at the end of the file; so the first line
+// that is not blank, a comment, a %directive or a lone `---` must begin with a key at column
+// 0, and no line may begin with `...` (this also keeps every key lookup, which asserts that
+// the top level is a map, from throwing cv::Exception). FileStorage reads a file that begins with { as JSON
+// and one that begins with <?xml as XML (after a UTF-8 byte order mark): those are left to
+// their parsers.
+void CheckYamlLayout(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::string head(8, '\0');
+  in.read(head.data(), static_cast<std::streamsize>(head.size()));
+  head.resize(static_cast<std::size_t>(in.gcount()));
+  if (head.rfind("\xEF\xBB\xBF", 0) == 0) head.erase(0, 3);
+  if (head.rfind("{", 0) == 0 || head.rfind("<?xml", 0) == 0) return;
+  in.clear();
+  in.seekg(0);
+  bool marker_seen = false, map_seen = false;
+  int line_number = 0;
+  for (std::string line; std::getline(in, line);) {
+    if (++line_number == 1 && line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);
+    const std::string where = path + ": line " + std::to_string(line_number);
+    CheckInput(line.rfind("...", 0) != 0, where + ": a document end (...) is not supported");
+    const std::size_t first = line.find_first_not_of(" \t\r");
+    if (map_seen || first == std::string::npos || line[first] == '#' || line[0] == '%') continue;
+    const std::size_t after_marker = line.find_first_not_of(" \t\r", 3);
+    if (!marker_seen && line.rfind("---", 0) == 0 &&
+        (after_marker == std::string::npos || line[after_marker] == '#')) {
+      marker_seen = true;
+      continue;
+    }
+    CheckInput(std::isalnum(static_cast<unsigned char>(line[0])) || line[0] == '_',
+               where + ": the file must be a map of keys (key: value) starting at column 1");
+    map_seen = true;
+  }
+}
+
 // Refuses the integer literals OpenCV's FileStorage would misread (see OpenFileStorage):
 // every token outside quotes and comments that starts with a digit (after a sign) and has
 // no '.' and no exponent must be a decimal int without a leading zero. The message names the
@@ -109,6 +148,7 @@ cv::Mat ReadStorageMatrix(const cv::FileStorage& fs, const std::string& path,
 cv::FileStorage OpenFileStorage(const std::string& path, const std::string& kind) {
   // Checked first: OpenCV would log its own line about a missing file, and block on a FIFO.
   CheckRegularFile(path, kind + " file");
+  CheckYamlLayout(path);
   CheckStorageIntegers(path);
   cv::FileStorage fs;
   try {
@@ -118,6 +158,9 @@ cv::FileStorage OpenFileStorage(const std::string& path, const std::string& kind
     // function name in e.err).
     throw InputError(path + ": not a readable OpenCV YAML/XML " + kind + " file" +
                      (e.code == cv::Error::StsParseError ? " (" + e.func + ")" : ""));
+  } catch (const std::exception&) {
+    // The parser lets std::length_error out on some malformed keys (an empty one).
+    throw InputError(path + ": not a readable OpenCV YAML/XML " + kind + " file");
   }
   CheckInput(fs.isOpened(), path + ": cannot open " + kind + " file");
   return fs;

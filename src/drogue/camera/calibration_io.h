@@ -22,7 +22,9 @@ StereoRig ReadStereoRig(const std::string& path);
 // number), or if it holds an integer that FileStorage would misread: OpenCV parses integers
 // with strtol in base 0 and casts them to int, so 0x4c2 would be hexadecimal, 012 octal and
 // 99999999999 would wrap; every integer must be decimal, without a leading zero, and fit
-// an int.
+// an int. A YAML file must be one document whose top level is a map of keys at column 1
+// (the layouts OpenCV's parser loops on or cannot look keys up in are refused, naming the
+// line).
 cv::FileStorage OpenFileStorage(const std::string& path, const std::string& kind);
 
 // The matrix under `key` of a FileStorage file, any shape, as CV_64F: the one matrix reader of

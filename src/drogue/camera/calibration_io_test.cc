@@ -155,6 +155,39 @@ TEST(CalibrationIo, IntegersFileStorageWouldMisreadAreRefusedNamingTheLine) {
   EXPECT_EQ(ReadError(fine.path()), "");
 }
 
+// Found by fuzz/fuzz_calibration: a file whose top level is not a map made every key
+// lookup throw cv::Exception (an internal error), and OpenCV's YAML parser never returned
+// on a top-level collection that ends before the end of the file (timeout).
+TEST(OpenFileStorage, LayoutsOpenCvCannotReadAreInputErrorsNamingTheFileAndLine) {
+  struct Case {
+    std::string name, text, expected;
+  };
+  const std::vector<Case> cases = {
+      {"list", "%YAML:1.0\n---\n- 1\n- 2\n", "line 3: the file must be a map of keys"},
+      {"indented_list_then_text", "%YAML:1.0\n---\n  - 1\nx  - 2\n",
+       "line 3: the file must be a map of keys"},
+      {"document_end_then_list", "%YAML:1.0\n---\nimage_width: 1\n...\n- x\n",
+       "line 4: a document end (...) is not supported"},
+      {"marker_with_content", "%YAML:1.0\n--- a: 1\nb: 2\n", "line 2: the file must be a map"},
+      {"json_list", "[1, 2]\n", "line 1: the file must be a map of keys"},
+      // OpenCV's parser threw std::length_error on an empty key in a matrix.
+      {"empty_key", "%YAML:1.0\n---\nK1: !!opencv-matrix\n   rows: 3\n   : 3\n   cols: 3\n",
+       "not a readable OpenCV YAML/XML calibration file"},
+  };
+  for (const Case& c : cases) {
+    const TempFile file(c.name + ".yaml");
+    std::ofstream(file.path()) << c.text;
+    const std::string message = ReadError(file.path());
+    EXPECT_NE(message.find(file.path() + ": " + c.expected), std::string::npos)
+        << c.name << ": " << message;
+  }
+  const TempFile fine("fine_with_comments.yaml");
+  std::string text = CanonicalTextWith("image_width", "1936");
+  text.replace(text.find("---\n"), 4, "# a comment\n--- # the document\n");
+  std::ofstream(fine.path()) << text;
+  EXPECT_EQ(ReadError(fine.path()), "");
+}
+
 TEST(CalibrationIo, MissingFileIsAnInputErrorNamingIt) {
   EXPECT_NE(ReadError("/nonexistent/calib.yaml").find("/nonexistent/calib.yaml"),
             std::string::npos);

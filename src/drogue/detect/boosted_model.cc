@@ -236,7 +236,7 @@ BoostedModel ReadBoostedModel(const std::string& path) {
   cv::FileStorage fs;
   try {
     fs.open(path, cv::FileStorage::READ);
-  } catch (const cv::Exception& e) {
+  } catch (const std::exception& e) {  // cv::Exception, or std::length_error on an empty key
     throw InputError("cannot parse the detector model " + path + ": " + e.what());
   }
   CheckInput(fs.isOpened(), "cannot read the detector model " + path);

@@ -1,8 +1,10 @@
 #include "drogue/exe/locate_flags.h"
 
-#include <cmath>
-#include <sstream>
+#include <algorithm>
+#include <string_view>
+#include <vector>
 
+#include "drogue/center/estimator.h"
 #include "drogue/exe/flag_checks.h"
 #include "drogue/util/error.h"
 #include "drogue/util/parse_number.h"
@@ -20,7 +22,15 @@ constexpr long long kMaxGridFactor = 64;
 void LocateFlags::Add(CLI::App& cmd) {
   std::string methods;
   for (const std::string& name : CenterMethodNames()) methods += (methods.empty() ? "" : ", ") + name;
-  cmd.add_option("--method", options.method, "Center method: " + methods)->capture_default_str();
+  cmd.add_option("--method", options.method, "Center method: " + methods)
+      ->check(CLI::Validator(
+          [methods](std::string& name) -> std::string {
+            const std::vector<std::string> names = CenterMethodNames();
+            if (std::find(names.begin(), names.end(), name) != names.end()) return "";
+            return "expected one of " + methods + ", got '" + name + "'";
+          },
+          "METHOD"))
+      ->capture_default_str();
   cmd.add_option("--features", options.match.num_features, "ORB features per ROI")
       ->check(IntegerIn(1, kMaxFeatures))
       ->capture_default_str();
@@ -68,14 +78,24 @@ LocateOptions LocateFlags::ToOptions() const {
 }
 
 cv::Rect2d ParseBox(const std::string& text, cv::Size image_size, double min_size_px) {
-  std::stringstream in(text);
+  // Four strict decimal numbers (util/parse_number.h) separated by commas, nothing else.
+  const std::string expected = "--box '" + text + "': expected x,y,w,h (four decimal numbers)";
+  std::vector<std::string_view> fields;
+  for (std::size_t begin = 0;;) {
+    const std::size_t comma = text.find(',', begin);
+    fields.push_back(std::string_view(text).substr(begin, comma - begin));
+    if (comma == std::string::npos) break;
+    begin = comma + 1;
+  }
+  CheckInput(fields.size() == 4, expected);
   double v[4];
-  char comma = 0;
-  const bool parsed = (in >> v[0] >> comma) && comma == ',' && (in >> v[1] >> comma) &&
-                      comma == ',' && (in >> v[2] >> comma) && comma == ',' && (in >> v[3]) &&
-                      (in >> std::ws).eof();
-  CheckInput(parsed, "--box '" + text + "': expected x,y,w,h");
-  for (double x : v) CheckInput(std::isfinite(x), "--box '" + text + "': non-finite value");
+  for (int i = 0; i < 4; ++i) {
+    try {
+      v[i] = ParseDouble(fields[i], "--box");
+    } catch (const InputError&) {
+      throw InputError(expected);
+    }
+  }
   CheckInput(v[2] >= min_size_px && v[3] >= min_size_px,
              "--box '" + text + "': too small (width and height must be at least " +
                  std::to_string(static_cast<int>(min_size_px)) + " px)");

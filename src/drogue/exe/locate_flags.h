@@ -20,7 +20,7 @@ struct LocateFlags {
   LocateOptions ToOptions() const;
 };
 
-// Parses "x,y,w,h" (px) and checks it lies in an image of `image_size` with w and h at
+// Parses "x,y,w,h" (px; four decimal numbers as util/parse_number.h reads them) and checks it lies in an image of `image_size` with w and h at
 // least `min_size_px`. Throws InputError naming the problem.
 cv::Rect2d ParseBox(const std::string& text, cv::Size image_size, double min_size_px);
 

@@ -9,6 +9,7 @@
 #include "drogue/dataset/results.h"
 #include "drogue/eval/groundtruth_box.h"
 #include "drogue/exe/commands.h"
+#include "drogue/exe/flag_checks.h"
 #include "drogue/exe/locate_flags.h"
 #include "drogue/pipeline/sequence.h"
 #include "drogue/pipeline/stage_one.h"
@@ -24,6 +25,7 @@ struct TrackArgs {
   LocateFlags flags;
   SequenceOptions sequence;
   bool box_from_groundtruth = false;
+  int loop = 1;
 };
 
 void RunTrack(TrackArgs& args) {
@@ -35,6 +37,7 @@ void RunTrack(TrackArgs& args) {
   if (videos) {
     CheckInput(!args.left_video.empty() && !args.right_video.empty() && !args.calib.empty(),
                "track: videos need --calib, --left-video and --right-video");
+    CheckInput(args.loop == 1, "track: --loop needs a dataset directory");
     auto pair = std::make_unique<VideoPairSource>(ReadStereoRig(args.calib), args.left_video,
                                                   args.right_video);
     if (!pair->length_message().empty()) {
@@ -47,7 +50,7 @@ void RunTrack(TrackArgs& args) {
     if (!dataset->pairing_message().empty()) {
       std::fprintf(stderr, "track: %s\n", dataset->pairing_message().c_str());
     }
-    source = std::make_unique<DatasetSource>(*dataset);
+    source = std::make_unique<DatasetSource>(*dataset, args.loop);
   }
   std::unique_ptr<BoxSource> boxes;
   if (args.box_from_groundtruth) {
@@ -95,6 +98,11 @@ void AddTrackCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_flag("--box-from-groundtruth", args->box_from_groundtruth,
                 "Use a box around the ground-truth drogue instead of detection and tracking");
+  cmd->add_option("--loop", args->loop,
+                  "Play the dataset this many times (frame numbers repeat): a long run from a "
+                  "short dataset, to watch memory and time per frame")
+      ->check(IntegerIn(1, 1000000))
+      ->capture_default_str();
   cmd->add_option_function<std::string>(
       "--filter",
       [args](const std::string& name) {

@@ -23,6 +23,12 @@
 namespace drogue {
 namespace {
 
+// Upper limits of the count flags: far beyond a useful training (the defaults are 200
+// renders, 200 trees, 2 rounds), low enough that a typo cannot start a run of days.
+constexpr long long kMaxRenders = 100000;
+constexpr long long kMaxTrees = 10000;
+constexpr long long kMaxRounds = 100;
+
 struct TrainDetectorArgs {
   std::string out;
   std::string model;
@@ -157,12 +163,18 @@ void AddTrainDetectorCommand(CLI::App& app) {
       ->check(SeedFlag())
       ->capture_default_str();
   cmd->add_option("--positives", args->training.positive_renders,
-                  "Training renders with the drogue")->capture_default_str();
+                  "Training renders with the drogue")
+      ->check(IntegerIn(1, kMaxRenders))
+      ->capture_default_str();
   cmd->add_option("--negatives", args->training.negative_renders,
-                  "Training renders without the drogue")->capture_default_str();
+                  "Training renders without the drogue")
+      ->check(IntegerIn(0, kMaxRenders))
+      ->capture_default_str();
   cmd->add_option("--trees", args->training.boost.num_trees, "Boosted trees")
+      ->check(IntegerIn(1, kMaxTrees))
       ->capture_default_str();
   cmd->add_option("--rounds", args->training.bootstrap_rounds, "Hard-negative mining rounds")
+      ->check(IntegerIn(0, kMaxRounds))
       ->capture_default_str();
   cmd->add_flag("--evaluate-only", args->evaluate_only,
                 "Only evaluate the model given by --model (default: the committed one)");
@@ -172,18 +184,24 @@ void AddTrainDetectorCommand(CLI::App& app) {
       ->check(SeedFlag())
       ->capture_default_str();
   cmd->add_option("--eval-positives", args->evaluation.positive_renders,
-                  "Held-out renders with the drogue")->capture_default_str();
+                  "Held-out renders with the drogue")
+      ->check(IntegerIn(0, kMaxRenders))
+      ->capture_default_str();
   cmd->add_option("--eval-negatives", args->evaluation.negative_renders,
-                  "Held-out renders without the drogue")->capture_default_str();
+                  "Held-out renders without the drogue")
+      ->check(IntegerIn(0, kMaxRenders))
+      ->capture_default_str();
   cmd->add_option("--photos", args->evaluation.photo_dir,
                   "Directory of photographs without a drogue ('' = none)")
       ->capture_default_str();
   cmd->add_option("--thresholds", args->thresholds,
                   "Score thresholds to report besides the detector's default")
       ->delimiter(',')
+      ->check(NumberIn(-1e9, 1e9))
       ->capture_default_str();
   cmd->add_option("--tracking-frames", args->tracking_frames,
                   "Frames of the 'sequence' scenario for the tracking time (0 = skip)")
+      ->check(IntegerIn(0, kMaxRenders))
       ->capture_default_str();
   cmd->callback([args] { Run(*args); });
 }

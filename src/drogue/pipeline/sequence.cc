@@ -1,6 +1,7 @@
 #include "drogue/pipeline/sequence.h"
 
 #include <algorithm>
+#include <limits>
 
 #include <opencv2/imgproc.hpp>
 
@@ -33,9 +34,18 @@ void Filter(TemporalFilter& filter, const StereoRig& rig, FrameResult& result) {
 
 }  // namespace
 
+DatasetSource::DatasetSource(const Dataset& dataset, int loops) : dataset_(dataset) {
+  const long long frames = static_cast<long long>(dataset.frame_ids().size()) * loops;
+  CheckInput(loops >= 1 && frames <= std::numeric_limits<int>::max(),
+             dataset.dir() + ": " + std::to_string(dataset.frame_ids().size()) +
+                 " frames cannot be played " + std::to_string(loops) +
+                 " times (at least once, at most 2147483647 frames in all)");
+  num_frames_ = static_cast<int>(frames);
+}
+
 bool DatasetSource::Next(Dataset::Frame& frame) {
-  if (next_ >= dataset_.frame_ids().size()) return false;
-  frame = dataset_.Load(dataset_.frame_ids()[next_++]);
+  if (next_ >= num_frames_) return false;
+  frame = dataset_.Load(dataset_.frame_ids()[next_++ % dataset_.frame_ids().size()]);
   return true;
 }
 

@@ -29,17 +29,20 @@ class FrameSource {
   virtual bool Next(Dataset::Frame& frame) = 0;
 };
 
-// The frames of a dataset directory, in frame order.
+// The frames of a dataset directory, in frame order, played `loops` times (a long run from
+// a short dataset; the frame numbers repeat). Throws InputError unless loops >= 1 and the
+// frames played fit an int.
 class DatasetSource : public FrameSource {
  public:
-  explicit DatasetSource(const Dataset& dataset) : dataset_(dataset) {}
+  explicit DatasetSource(const Dataset& dataset, int loops = 1);
   const StereoRig& rig() const override { return dataset_.rig(); }
-  int num_frames() const override { return dataset_.num_frames(); }
+  int num_frames() const override { return num_frames_; }
   bool Next(Dataset::Frame& frame) override;
 
  private:
   const Dataset& dataset_;
-  std::size_t next_ = 0;
+  int num_frames_;
+  int next_ = 0;
 };
 
 // Two synchronized videos (cv::VideoCapture), frames numbered from 0, converted to gray.

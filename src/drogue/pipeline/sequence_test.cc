@@ -9,6 +9,7 @@
 #include "drogue/pipeline/stage_one.h"
 #include "drogue/sim/renderer.h"
 #include "drogue/sim/sensor.h"
+#include "drogue/util/error.h"
 
 namespace drogue {
 namespace {
@@ -155,6 +156,33 @@ TEST(RunSequence, ATrackerLossIsDetectedAgainInTheSameFrame) {
   EXPECT_TRUE(HasStage(run.results[2], "detect"));
   EXPECT_EQ(run.summary.detections, 2);
   EXPECT_EQ(run.summary.lost, 0);
+}
+
+TEST(DatasetSource, PlaysTheDatasetLoopsTimesWithTheFrameNumbersRepeating) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
+                                    ("drogue_sequence_test_loop_" + std::to_string(getpid()));
+  const StereoRig rig = SmallPaperRig({64, 48});
+  {
+    DatasetWriter writer(dir.string(), rig);
+    for (int id : {4, 7}) {
+      writer.Add(id, cv::Mat(rig.image_size, CV_8UC1, cv::Scalar(id)),
+                 cv::Mat(rig.image_size, CV_8UC1, cv::Scalar(id + 100)), std::nullopt);
+    }
+    writer.Finish();
+  }
+  const Dataset dataset = Dataset::Open(dir.string());
+  DatasetSource source(dataset, 3);
+  EXPECT_EQ(source.num_frames(), 6);
+  std::vector<int> ids;
+  for (Dataset::Frame frame; source.Next(frame);) {
+    ids.push_back(frame.id);
+    EXPECT_EQ(frame.left.at<std::uint8_t>(0, 0), frame.id);
+    EXPECT_EQ(frame.right.at<std::uint8_t>(0, 0), frame.id + 100);
+  }
+  EXPECT_EQ(ids, (std::vector<int>{4, 7, 4, 7, 4, 7}));
+  EXPECT_THROW(DatasetSource(dataset, 0), InputError);
+  EXPECT_THROW(DatasetSource(dataset, 1 << 30), InputError);  // 2^31 frames: beyond an int
+  std::filesystem::remove_all(dir);
 }
 
 TEST(StageTimes, SummarizesEachStageInPipelineOrder) {

@@ -26,6 +26,11 @@ constexpr Range kSeed = {0, 2147483647};
 // Frames of one file (a sweep's steps, the poses listed).
 constexpr Range kFrames = {1, 100000};
 
+// "model." -> "model": a map's key from the prefix of its keys ("" for the top level).
+std::string Section(const std::string& prefix) {
+  return prefix.empty() ? prefix : prefix.substr(0, prefix.size() - 1);
+}
+
 // Reading of scenario files: every error names the file and the key.
 class FileReader {
  public:
@@ -56,11 +61,19 @@ class FileReader {
     if (number != std::floor(number)) Fail(key, "must be an integer");
     return static_cast<long long>(number);
   }
+  // The key `name` of the map `parent` (empty if absent; `section` names the map as a key,
+  // "" at the top level). FileNode::operator[] asserts on anything but a map.
+  cv::FileNode Child(const cv::FileNode& parent, const char* name,
+                     const std::string& section) const {
+    if (parent.empty() || parent.isNone()) return cv::FileNode();
+    if (!parent.isMap()) Fail(section, "must be a map of keys");
+    return parent[name];
+  }
   // Integer fields take their type's range unless given a narrower one.
   template <typename T>
   void Optional(const cv::FileNode& parent, const char* name, const std::string& prefix,
                 T* value, std::optional<Range> range = std::nullopt) const {
-    const cv::FileNode node = parent[name];
+    const cv::FileNode node = Child(parent, name, Section(prefix));
     if (node.empty() || node.isNone()) return;
     const std::string key = prefix + name;
     if constexpr (std::is_same_v<T, bool>) {
@@ -88,7 +101,7 @@ class FileReader {
   template <int N>
   void OptionalVector(const cv::FileNode& parent, const char* name, const std::string& prefix,
                       cv::Vec<double, N>* value) const {
-    const cv::FileNode node = parent[name];
+    const cv::FileNode node = Child(parent, name, Section(prefix));
     if (!node.empty() && !node.isNone()) *value = Vector<N>(node, prefix + name);
   }
   const std::string& path() const { return path_; }
@@ -136,7 +149,7 @@ void ReadLighting(const FileReader& r, const cv::FileNode& n, Lighting* l) {
 
 void ReadBackground(const FileReader& r, const cv::FileNode& n, BackgroundOptions* b) {
   const std::string p = "background.";
-  const cv::FileNode image = n["image"];
+  const cv::FileNode image = r.Child(n, "image", "background");
   if (!image.empty() && !image.isNone()) {
     if (!image.isString()) r.Fail(p + "image", "must be a string");
     b->image = static_cast<std::string>(image);
@@ -153,8 +166,8 @@ void ReadProbe(const FileReader& r, const cv::FileNode& n, ProbeOptions* probe) 
   if (n.empty() || n.isNone()) return;
   const std::string p = "probe.";
   probe->enabled = true;
-  probe->base_in_left_mm = r.Vector<3>(n["base_mm"], p + "base_mm");
-  probe->tip_in_left_mm = r.Vector<3>(n["tip_mm"], p + "tip_mm");
+  probe->base_in_left_mm = r.Vector<3>(r.Child(n, "base_mm", "probe"), p + "base_mm");
+  probe->tip_in_left_mm = r.Vector<3>(r.Child(n, "tip_mm", "probe"), p + "tip_mm");
   r.Optional(n, "radius_mm", p, &probe->radius_mm);
   r.Optional(n, "albedo", p, &probe->albedo);
 }
@@ -186,7 +199,9 @@ void ReadPoses(const FileReader& r, const cv::FileNode& poses, const ScenarioFra
     r.Optional(p, "roll_deg", prefix, &roll);
     r.Optional(p, "visible", prefix, &visible);
     AddFilePose(s, defaults,
-                FacingPose(r.Vector<3>(p["position_mm"], prefix + "position_mm"), yaw, pitch, roll),
+                FacingPose(r.Vector<3>(r.Child(p, "position_mm", Section(prefix)),
+                                      prefix + "position_mm"),
+                           yaw, pitch, roll),
                 visible);
   }
 }
@@ -194,9 +209,10 @@ void ReadPoses(const FileReader& r, const cv::FileNode& poses, const ScenarioFra
 // The `sweep` block: `steps` rim centers evenly spaced from start_mm to end_mm (both included).
 void ReadSweep(const FileReader& r, const cv::FileNode& sweep, const ScenarioFrame& defaults,
                Scenario* s) {
-  const cv::Vec3d start = r.Vector<3>(sweep["start_mm"], "sweep.start_mm");
-  const cv::Vec3d end = r.Vector<3>(sweep["end_mm"], "sweep.end_mm");
-  const int count = static_cast<int>(r.Integer(sweep["steps"], "sweep.steps", kFrames));
+  const cv::Vec3d start = r.Vector<3>(r.Child(sweep, "start_mm", "sweep"), "sweep.start_mm");
+  const cv::Vec3d end = r.Vector<3>(r.Child(sweep, "end_mm", "sweep"), "sweep.end_mm");
+  const int count =
+      static_cast<int>(r.Integer(r.Child(sweep, "steps", "sweep"), "sweep.steps", kFrames));
   double yaw = 0, pitch = 0, roll = 0;
   r.Optional(sweep, "yaw_deg", "sweep.", &yaw);
   r.Optional(sweep, "pitch_deg", "sweep.", &pitch);

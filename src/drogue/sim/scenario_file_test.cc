@@ -145,6 +145,25 @@ std::string LoadError(const fs::path& path, const std::string& text) {
   return "";
 }
 
+// Seen fuzzing (fuzz/fuzz_scenario): a section or a pose that is not a map was refused with
+// OpenCV's assertion text ("isMap()") instead of a message naming the key.
+TEST(LoadScenarioFile, ASectionThatIsNotAMapIsAnInputErrorNamingIt) {
+  const fs::path dir = TempDir("not_a_map");
+  const std::string head = "%YAML:1.0\n---\n";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"model: 3\nsweep: { start_mm: [0, 0, 2000], end_mm: [0, 0, 2000], steps: 1 }\n",
+       "key 'model' must be a map of keys"},
+      {"sweep: [1, 2]\n", "key 'sweep' must be a map of keys"},
+      {"poses:\n  - 5\n", "key 'poses[0]' must be a map of keys"},
+      {"probe: on\nposes:\n  - { position_mm: [0, 0, 2000] }\n", "key 'probe' must be a map"},
+  };
+  for (const auto& [body, expected] : cases) {
+    const fs::path path = dir / "scenario.yaml";
+    const std::string message = LoadError(path, head + body);
+    EXPECT_NE(message.find(path.string() + ": " + expected), std::string::npos) << message;
+  }
+}
+
 TEST(LoadScenarioFile, SizesAndCountsOutOfTheirRangesAreRefusedNamingTheFileAndTheKey) {
   const fs::path dir = TempDir("limits");
   const std::string head = "%YAML:1.0\n---\n";
