@@ -34,13 +34,14 @@ for t in "${targets[@]}"; do
   # shellcheck disable=SC2046
   cp $(seeds "$t") "$corpus/"
   log=build-fuzz/fuzz_$t.log
+  SECONDS=0
   if ! build-fuzz/fuzz/fuzz_"$t" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
       -print_final_stats=1 -artifact_prefix="$artifacts/" "$corpus" >"$log" 2>&1; then
     status=1
   fi
   runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log")
   cov=$(grep -o 'cov: [0-9]*' "$log" | tail -1)
-  echo "fuzz $t: $runs executions in ${seconds} s, $cov, corpus $(ls "$corpus" | wc -l)," \
+  echo "fuzz $t: $runs executions in $SECONDS s, $cov, corpus $(ls "$corpus" | wc -l)," \
     "artifacts $(ls "$artifacts" | wc -l) (log $log)"
 done
 exit $status

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# A long run: renders the `sequence` scenario (30 frames) on the paper's rig scaled to 484x364,
+# A long run: renders the `sequence` scenario (30 frames) on the paper's rig scaled to 968x728,
 # plays it through `drogue track --loop` until FRAMES frames (default 10000), and samples the
 # process every INTERVAL seconds (default 5): frames done, resident memory (VmRSS of
 # /proc/PID/status) and open file descriptors. Then the mean time per frame (timing_ms.total)
@@ -15,17 +15,17 @@ drogue=build/src/drogue/exe/drogue
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 
-# The paper's rig (camera/stereo_rig.h PaperRig) with focal lengths scaled by 1/4.
+# The paper's rig (camera/stereo_rig.h PaperRig) at half its size.
 cat >"$work/calib.yaml" <<'YAML'
 %YAML:1.0
 ---
-image_width: 484
-image_height: 364
+image_width: 968
+image_height: 728
 K1: !!opencv-matrix
    rows: 3
    cols: 3
    dt: d
-   data: [ 697.0681525, 0., 241.5, 0., 697.1257475, 181.5, 0., 0., 1. ]
+   data: [ 1394.136305, 0., 483.5, 0., 1394.251495, 363.5, 0., 0., 1. ]
 D1: !!opencv-matrix
    rows: 1
    cols: 5
@@ -35,7 +35,7 @@ K2: !!opencv-matrix
    rows: 3
    cols: 3
    dt: d
-   data: [ 701.5301625, 0., 241.5, 0., 701.476445, 181.5, 0., 0., 1. ]
+   data: [ 1403.060325, 0., 483.5, 0., 1402.95289, 363.5, 0., 0., 1. ]
 D2: !!opencv-matrix
    rows: 1
    cols: 5
@@ -65,7 +65,7 @@ SECONDS=0
 printf '%8s %8s %10s %5s\n' seconds frames VmRSS_kB fds | tee "$work/samples"
 while rss=$(awk '/^VmRSS/ {print $2}' "/proc/$pid/status" 2>/dev/null) && [ -n "$rss" ]; do
   fds=$(find "/proc/$pid/fd" -mindepth 1 2>/dev/null | wc -l)
-  done_frames=$(cat "$work"/results.tmp-*.jsonl 2>/dev/null | wc -l)
+  done_frames=$(cat "$work"/results.tmp-*.jsonl 2>/dev/null | wc -l || true)
   printf '%8d %8d %10d %5d\n' "$SECONDS" "$done_frames" "$rss" "$fds" | tee -a "$work/samples"
   sleep "$interval"
 done

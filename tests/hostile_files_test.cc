@@ -207,6 +207,22 @@ TEST_F(HostileFiles, AFailedCommandLeavesNoOutputAndARenderReplacesADatasetWhole
   EXPECT_EQ(Entries(dir), (std::set<std::string>{"bad.yaml", "data"}));
 }
 
+// Inputs found by fuzzing (fuzz/, scripts/fuzz.sh), each once a hang or an internal error.
+TEST_F(HostileFiles, FilesFoundByFuzzingAreRefusedByName) {
+  const fs::path dir = Scratch("fuzzed");
+  // OpenCV's YAML parser never returned on a top level that ends before the file does.
+  const std::string hangs = (dir / "hangs.yaml").string();
+  WriteBytes(hangs, "%YAML:1.0\n---\n  - 1\nx  - 2\n");
+  ExpectOneErrorLine(RunDrogue("calib show " + hangs), hangs + ": line 3: the file must be a map");
+  ExpectOneErrorLine(RunDrogue("render --scenario-file " + hangs + " --out " + (dir / "o").string()),
+                     hangs + ": line 3");
+  // It threw std::length_error (exit 1) on an empty key.
+  const std::string empty_key = (dir / "empty_key.yaml").string();
+  WriteBytes(empty_key, "%YAML:1.0\n---\nK1: !!opencv-matrix\n   rows: 3\n   : 3\n");
+  ExpectOneErrorLine(RunDrogue("calib show " + empty_key), empty_key + ": not a readable");
+  EXPECT_EQ(Entries(dir), (std::set<std::string>{"empty_key.yaml", "hangs.yaml"}));
+}
+
 TEST_F(HostileFiles, CommandLineAndLibraryErrorsPrintExactlyOneLine) {
   const fs::path dir = Scratch("lines");
   ExpectOneErrorLine(RunDrogue("frobnicate"), "'frobnicate': unknown subcommand");

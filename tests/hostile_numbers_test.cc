@@ -159,7 +159,7 @@ TEST_F(HostileNumbers, FlagsOutOfRangeOrEmptyAreRefusedNamingTheFlag) {
                        {"--box '" + box + "': expected x,y,w,h"});
   }
   ExpectOneErrorLine(RunDrogue("locate" + pair + " --box 1,1,40,40 --method bogus"),
-                     {"--method: expected one of stereo-model", "got 'bogus'"});
+                     {"--method: expected one of box, ", "stereo-model, got 'bogus'"});
   ExpectOneErrorLine(RunDrogue("track " + data + " --loop 0 --out " + (dir_ / "r.jsonl").string()),
                      {"--loop: expected an integer in [1, 1000000], got '0'"});
   ExpectOneErrorLine(RunDrogue("train-detector --positives 1e9 --out " + (dir_ / "m.yaml").string()),

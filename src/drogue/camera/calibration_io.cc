@@ -131,13 +131,23 @@ cv::Mat ReadStorageMatrix(const cv::FileStorage& fs, const std::string& path,
                           const std::string& key) {
   const cv::FileNode node = fs[key];
   CheckInput(!node.empty(), path + ": missing key " + key);
+  // FileStorage allocates rows x cols before it reads the data, so a header claiming a huge
+  // matrix would exhaust the memory: the header must agree with the number of values.
+  const std::string not_a_matrix = path + ": key " + key + " is not a matrix";
+  CheckInput(node.isMap(), not_a_matrix);
+  const cv::FileNode rows = node["rows"], cols = node["cols"], data = node["data"];
+  CheckInput(rows.isInt() && cols.isInt() && data.isSeq() && static_cast<int>(rows) > 0 &&
+                 static_cast<int>(cols) > 0 &&
+                 static_cast<long long>(static_cast<int>(rows)) * static_cast<int>(cols) ==
+                     static_cast<long long>(data.size()),
+             not_a_matrix + " (rows x cols must be the number of values in data)");
   cv::Mat m;
   try {
     node >> m;
   } catch (const cv::Exception&) {
-    throw InputError(path + ": key " + key + " is not a matrix");
+    throw InputError(not_a_matrix);
   }
-  CheckInput(!m.empty() && m.channels() == 1, path + ": key " + key + " is not a matrix");
+  CheckInput(!m.empty() && m.channels() == 1, not_a_matrix);
   m.convertTo(m, CV_64F);
   for (int i = 0; i < static_cast<int>(m.total()); ++i) {
     CheckInput(std::isfinite(m.at<double>(i)), path + ": key " + key + " has a non-finite value");

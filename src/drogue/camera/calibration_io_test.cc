@@ -188,6 +188,21 @@ TEST(OpenFileStorage, LayoutsOpenCvCannotReadAreInputErrorsNamingTheFileAndLine)
   EXPECT_EQ(ReadError(fine.path()), "");
 }
 
+// Found by fuzz/fuzz_calibration: a matrix header claiming 3 x 2147483647 values made
+// FileStorage allocate 48 GB before reading the 9 values (out of memory).
+TEST(CalibrationIo, AMatrixHeaderThatDisagreesWithItsDataIsRefusedBeforeAnyAllocation) {
+  for (const std::string cols : {"2147483647", "4", "0"}) {
+    std::string text = CanonicalTextWith("image_width", "1936");
+    const std::size_t k2 = text.find("K2:");
+    text.replace(text.find("cols: 3", k2), 7, "cols: " + cols);
+    const TempFile file("huge_matrix.yaml");
+    std::ofstream(file.path()) << text;
+    EXPECT_EQ(ReadError(file.path()),
+              file.path() + ": key K2 is not a matrix (rows x cols must be the number of values in data)")
+        << cols;
+  }
+}
+
 TEST(CalibrationIo, MissingFileIsAnInputErrorNamingIt) {
   EXPECT_NE(ReadError("/nonexistent/calib.yaml").find("/nonexistent/calib.yaml"),
             std::string::npos);
