@@ -21,38 +21,18 @@ cat >"$work/calib.yaml" <<'YAML'
 ---
 image_width: 968
 image_height: 728
-K1: !!opencv-matrix
-   rows: 3
-   cols: 3
-   dt: d
-   data: [ 1394.136305, 0., 483.5, 0., 1394.251495, 363.5, 0., 0., 1. ]
-D1: !!opencv-matrix
-   rows: 1
-   cols: 5
-   dt: d
-   data: [ -0.05, 0.02, 0., 0., 0. ]
-K2: !!opencv-matrix
-   rows: 3
-   cols: 3
-   dt: d
-   data: [ 1403.060325, 0., 483.5, 0., 1402.95289, 363.5, 0., 0., 1. ]
-D2: !!opencv-matrix
-   rows: 1
-   cols: 5
-   dt: d
-   data: [ -0.05, 0.02, 0., 0., 0. ]
-R: !!opencv-matrix
-   rows: 3
-   cols: 3
-   dt: d
-   data: [ 9.9999120937831276e-01, -4.1792157267426218e-03, -3.3959094338986858e-04,
-       4.1807304218641110e-03, 9.9998072981206521e-01, 4.5892807354875080e-03,
-       3.2040480518434730e-04, -4.5906601310447678e-03, 9.9998941153410326e-01 ]
-T: !!opencv-matrix
-   rows: 3
-   cols: 1
-   dt: d
-   data: [ -2.3421569000000000e+02, 5.6396000000000002e-01, 2.8394499999999998e+00 ]
+K1: !!opencv-matrix { rows: 3, cols: 3, dt: d,
+   data: [ 1394.136305, 0., 483.5, 0., 1394.251495, 363.5, 0., 0., 1. ] }
+D1: !!opencv-matrix { rows: 1, cols: 5, dt: d, data: [ -0.05, 0.02, 0., 0., 0. ] }
+K2: !!opencv-matrix { rows: 3, cols: 3, dt: d,
+   data: [ 1403.060325, 0., 483.5, 0., 1402.95289, 363.5, 0., 0., 1. ] }
+D2: !!opencv-matrix { rows: 1, cols: 5, dt: d, data: [ -0.05, 0.02, 0., 0., 0. ] }
+R: !!opencv-matrix { rows: 3, cols: 3, dt: d, data: [
+   9.9999120937831276e-01, -4.1792157267426218e-03, -3.3959094338986858e-04,
+   4.1807304218641110e-03, 9.9998072981206521e-01, 4.5892807354875080e-03,
+   3.2040480518434730e-04, -4.5906601310447678e-03, 9.9998941153410326e-01 ] }
+T: !!opencv-matrix { rows: 3, cols: 1, dt: d,
+   data: [ -2.3421569000000000e+02, 5.6396000000000002e-01, 2.8394499999999998e+00 ] }
 YAML
 "$drogue" render --scenario sequence --calib "$work/calib.yaml" --out "$work/data" >/dev/null
 n=$(find "$work/data/left" -name '*.png' | wc -l)

@@ -9,7 +9,7 @@ cd "$(dirname "$0")/.."
 cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" \
   -DDROGUE_SANITIZE=ON -DDROGUE_BUILD_BENCH=OFF >/dev/null
 cmake --build build-asan -j"$(nproc)"
-# UBSan aborts at the first report (it only prints by default); ASan's leak check stays on.
+# UBSan fails the test at its first report (by default it only prints); ASan always does,
+# leaks included.
 export UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
-export ASAN_OPTIONS=detect_leaks=1:abort_on_error=0
 cd build-asan && ctest --output-on-failure -j"$(nproc)" --timeout 3000 "$@"
