@@ -10,6 +10,9 @@ cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_REL
   -DDROGUE_SANITIZE=ON -DDROGUE_BUILD_BENCH=OFF >/dev/null
 cmake --build build-asan -j"$(nproc)"
 # UBSan fails the test at its first report (by default it only prints); ASan always does,
-# leaks included.
+# leaks included, except the third-party ones of scripts/lsan.supp.
 export UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
+# Full stacks at each allocation, so that a suppression can match OpenCV's frame under libusb.
+export ASAN_OPTIONS=fast_unwind_on_malloc=0
+export LSAN_OPTIONS=suppressions=$PWD/scripts/lsan.supp:print_suppressions=0
 cd build-asan && ctest --output-on-failure -j"$(nproc)" --timeout 3000 "$@"
