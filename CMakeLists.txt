@@ -13,6 +13,7 @@ option(DROGUE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitiz
 option(DROGUE_BUILD_TESTS "Build the unit and end-to-end tests" ON)
 option(DROGUE_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(DROGUE_BUILD_PYTHON "Build the Python module drogue (pybind11, numpy)" ON)
+option(DROGUE_FUZZ "Build the libFuzzer targets of fuzz/ (clang only; scripts/fuzz.sh)" OFF)
 
 # The same list is found again by the installed drogueConfig.cmake (cmake/install.cmake).
 set(DROGUE_OPENCV_COMPONENTS core imgproc imgcodecs videoio video calib3d features2d tracking
@@ -41,6 +42,17 @@ if(DROGUE_BUILD_PYTHON)
 endif()
 
 include(cmake/drogue_helpers.cmake)
+
+# Fuzzing: every file instrumented for libFuzzer's coverage and checked by ASan and UBSan
+# (UB aborts, so libFuzzer sees it as a crash); fuzz/ adds libFuzzer's main to its targets.
+if(DROGUE_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "DROGUE_FUZZ needs clang (-DCMAKE_CXX_COMPILER=clang++)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+    -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 # Where tests find committed assets and OpenCV's sample data.
 set(DROGUE_DATA_DIR "${PROJECT_SOURCE_DIR}/data")
@@ -72,6 +84,9 @@ if(DROGUE_BUILD_TESTS)
 endif()
 if(DROGUE_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(DROGUE_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 drogue_add_include_check()
 include(cmake/install.cmake)

@@ -31,6 +31,7 @@ struct TrackArgs {
   double play_fps = 0;
   std::string overlay;
   double overlay_fps = 10;
+  int loop = 1;
 };
 
 void RunTrack(TrackArgs& args) {
@@ -69,8 +70,9 @@ void RunTrack(TrackArgs& args) {
     dataset = Dataset::Open(args.dir);
     CheckInput(dataset->num_frames() > 0, args.dir + ": no frames (NNNNNN.png) in left/ or right/");
     report(dataset->pairing_message());
-    source = std::make_unique<DatasetSource>(*dataset);
+    source = std::make_unique<DatasetSource>(*dataset, args.loop);
   }
+  CheckInput(args.loop == 1 || dataset, "--loop: needs a dataset directory");
   CheckInput(args.play_fps == 0 || args.realtime, "--play-fps: needs --realtime");
   std::unique_ptr<RealtimeSource> live;
   if (args.realtime) live = std::make_unique<RealtimeSource>(*source, args.play_fps);
@@ -151,6 +153,11 @@ void AddTrackCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_flag("--box-from-groundtruth", args->box_from_groundtruth,
                 "Use a box around the ground-truth drogue instead of detection and tracking");
+  cmd->add_option("--loop", args->loop,
+                  "Play the dataset this many times (frame numbers repeat): a long run from a "
+                  "short dataset, to watch memory and time per frame")
+      ->check(IntegerIn(1, 1000000))
+      ->capture_default_str();
   cmd->add_option_function<std::string>(
       "--filter",
       [args](const std::string& name) {
