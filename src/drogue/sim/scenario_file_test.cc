@@ -200,10 +200,15 @@ TEST(LoadScenarioFile, SizesAndCountsOutOfTheirRangesAreRefusedNamingTheFileAndT
 }
 
 TEST(LoadScenarioFile, TheCommittedExampleFilesLoad) {
-  for (const char* name : {"sweep-horizontal.yaml", "poses-tilted.yaml", "probe-fixed.yaml"}) {
+  // One pose of the unseen renders falls partly outside the image of the distorted lens: skipped.
+  const std::vector<std::pair<const char*, int>> files = {
+      {"sweep-horizontal.yaml", 0}, {"poses-tilted.yaml", 0}, {"probe-fixed.yaml", 0},
+      {"unseen.yaml", 1},           {"unseen-paper-like.yaml", 1}, {"fresh-a.yaml", 0},
+      {"fresh-b.yaml", 0}};
+  for (const auto& [name, skipped] : files) {
     const Scenario s = LoadScenarioFile(std::string(DROGUE_DATA_DIR) + "/scenarios/" + name);
     EXPECT_FALSE(s.frames.empty()) << name;
-    EXPECT_EQ(s.skipped_frames, 0) << name;
+    EXPECT_EQ(s.skipped_frames, skipped) << name;
   }
 }
 
