@@ -346,12 +346,9 @@ std::optional<cv::Point2d> CenterOfView(const PaperCenterOptions& options, const
     return std::nullopt;
   };
   if (!options.stage3) return finite(center_rect);
-  // Stage 3: the points near the ROI's midlines, image-gradient edges (the midline sampled
-  // over the window, in the image's pixels; FindSubpixelEdges smooths it).
+  // Stage 3: the feature and dense matches near the ROI's midlines.
   const cv::Point2d roi_middle =
       cv::Point2d(view.origin_px) + 0.5 * cv::Point2d(view.window_px.width - 1, view.window_px.height - 1);
-  const cv::Point2d center_in_image = roi_middle - cv::Point2d(view.image_origin_px);
-  const cv::Point2d corner_in_image = cv::Point2d(view.origin_px - view.image_origin_px);
   cv::Point2d refined;
   for (Axis axis : {Axis::kHorizontal, Axis::kVertical}) {
     const bool is_horizontal = axis == Axis::kHorizontal;
