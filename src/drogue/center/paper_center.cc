@@ -111,8 +111,9 @@ std::optional<DisparityLine> FitDisparityLine(std::vector<cv::Point2d> samples,
                                               std::size_t min_points, double min_span_px,
                                               double floor_px) {
   DisparityLine line;
+  min_points = std::max<std::size_t>(min_points, 1);
   for (int pass = 0; pass < 3; ++pass) {
-    if (samples.empty() || samples.size() < min_points) return std::nullopt;
+    if (samples.size() < min_points) return std::nullopt;
     double low = samples[0].x, high = low, mx = 0, my = 0;
     for (const cv::Point2d& s : samples) {
       low = std::min(low, s.x);
@@ -133,8 +134,8 @@ std::optional<DisparityLine> FitDisparityLine(std::vector<cv::Point2d> samples,
     for (const cv::Point2d& s : samples) residuals.push_back(std::abs(s.y - line.At(s.x)));
     const double limit = std::max(3 * 1.4826 * Percentile(residuals, 50), floor_px);
     std::vector<cv::Point2d> kept;
-    for (const cv::Point2d& s : samples) {
-      if (std::abs(s.y - line.At(s.x)) <= limit) kept.push_back(s);
+    for (std::size_t k = 0; k < samples.size(); ++k) {
+      if (residuals[k] <= limit) kept.push_back(samples[k]);
     }
     if (kept.size() == samples.size()) break;
     samples = std::move(kept);

@@ -55,16 +55,17 @@ DenseRowMatches MatchRowsDense(const cv::Mat& image, const cv::Mat& other, cv::R
   cv::boxFilter(a, a_mean, CV_32F, box);
   cv::boxFilter(a.mul(a), a_var, CV_32F, box);
   a_var -= a_mean.mul(a_mean);
-  // `other`, widened so that every shifted window exists (outside: no contrast, no match).
+  // The rows of `other` the patches use, widened so that every shifted window exists
+  // (outside: no contrast, no match).
   const int reach = std::max(std::abs(d_min), std::abs(d_max)) + std::abs(column_offset_px) + padded.width;
   cv::Mat wide;
-  other.convertTo(wide, CV_32F);
+  other.rowRange(padded.y, padded.y + padded.height).convertTo(wide, CV_32F);
   cv::copyMakeBorder(wide, wide, 0, 0, reach, reach, cv::BORDER_CONSTANT, cv::Scalar(0));
   const cv::Rect inner(half, half, region.width, region.height);
   std::vector<cv::Mat> scores;
   for (int d = d_min; d <= d_max; ++d) {
     const int x0 = padded.x + column_offset_px - disparity_sign * d + reach;
-    const cv::Mat b = wide(cv::Rect(x0, padded.y, padded.width, padded.height));
+    const cv::Mat b = wide(cv::Rect(x0, 0, padded.width, padded.height));
     cv::Mat b_mean, b_var, ab;
     cv::boxFilter(b, b_mean, CV_32F, box);
     cv::boxFilter(b.mul(b), b_var, CV_32F, box);

@@ -70,9 +70,9 @@ TEST(MatchAlongRows, GivesNothingWhenTheRangeIsOutsideTheSearchImage) {
 
 // A 9-px patch's ZNCC peak is far from a parabola over three steps: the vertex is pulled
 // towards the integer step ("pixel locking"), at 0.4 px off it by up to 0.2 px at single
-// pixels, by less on average.
+// pixels; over the texture's phases the pulls nearly cancel (0.01 px on the mean).
 constexpr double kDenseShiftTolerancePx = 0.2;
-constexpr double kDenseMeanShiftTolerancePx = 0.1;
+constexpr double kDenseMeanShiftTolerancePx = 0.03;
 
 TEST(MatchRowsDense, RecoversAKnownDisparityAtEveryPixel) {
   // Pixel x of `image` shows the texture at x; `other` shows it at x - 23.4, and, with its
