@@ -156,7 +156,11 @@ class PyLocator {
         located.located = locator_.Locate(l, r, b);
       } else {
         // As `drogue locate` without --box: stage 1 as on the first frame of a track.
-        located = StageOne(StageOneOptions{}).Locate(locator_, {frame, l, r, ""});
+        Dataset::Frame pair;
+        pair.id = frame;
+        pair.left = l;
+        pair.right = r;
+        located = StageOne(StageOneOptions{}).Locate(locator_, pair);
       }
       line = ToJsonLine(ToFrameResult(locator_, frame, located));
     }

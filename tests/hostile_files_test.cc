@@ -120,6 +120,15 @@ TEST_F(HostileFiles, AnImageHeaderClaimingAHugeSizeIsRefusedByNameOrLostInASeque
 
   ExpectOneErrorLine(RunDrogue("match " + png + " " + right), png);
   ExpectOneErrorLine(RunDrogue("match " + left + " " + jpg), jpg);
+  // A BMP header (14-byte file header, 40-byte info header) claiming 9000 x 9000 px: under
+  // OpenCV's own limit, over ours.
+  std::string bmp_bytes = "BM" + std::string(12, '\0') + std::string("\x28\0\0\0", 4) +
+                          std::string("\x28\x23\0\0\x28\x23\0\0\x01\0\x18\0", 12) +
+                          std::string(24, '\0');
+  const std::string bmp = (dir / "huge.bmp").string();
+  WriteBytes(bmp, bmp_bytes);
+  ExpectOneErrorLine(RunDrogue("match " + bmp + " " + right), bmp + ": the header claims 9000x9000");
+  fs::remove(bmp);
   ExpectOneErrorLine(RunDrogue("locate --calib " + calib + " --left " + png + " --right " + right +
                                " --box 100,100,50,50"),
                      png);
@@ -253,6 +262,12 @@ TEST_F(HostileFiles, CommandLineAndLibraryErrorsPrintExactlyOneLine) {
   WriteBytes(dir / "model.xml", "not xml");
   ExpectOneErrorLine(RunDrogue("train-detector --evaluate-only --model " + (dir / "model.xml").string()),
                      "model.xml");
+  // A model whose tree holds a nested list where numbers belong (OpenCV throws on reading it).
+  WriteBytes(dir / "model.yaml",
+             "%YAML:1.0\nnum_features: 512\nwindow_px: 32\nobject_px: 24\ntrees:\n"
+             "  - { feature: [-1], threshold: [[0., 1.]], left: [-1], right: [-1], value: [1.] }\n");
+  ExpectOneErrorLine(RunDrogue("train-detector --evaluate-only --model " + (dir / "model.yaml").string()),
+                     "model.yaml: malformed tree");
 }
 
 }  // namespace

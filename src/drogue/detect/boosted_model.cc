@@ -1,9 +1,8 @@
 #include "drogue/detect/boosted_model.h"
 
 #include <algorithm>
-#include <limits>
-
 #include <cmath>
+#include <limits>
 
 #include "drogue/detect/channel_features.h"
 #include "drogue/util/error.h"
@@ -231,15 +230,10 @@ void WriteBoostedModel(const BoostedModel& model, const std::string& path) {
   fs << "]";
 }
 
-BoostedModel ReadBoostedModel(const std::string& path) {
-  CheckRegularFile(path, "detector model file");
-  cv::FileStorage fs;
-  try {
-    fs.open(path, cv::FileStorage::READ);
-  } catch (const std::exception& e) {  // cv::Exception, or std::length_error on an empty key
-    throw InputError("cannot parse the detector model " + path + ": " + e.what());
-  }
-  CheckInput(fs.isOpened(), "cannot read the detector model " + path);
+namespace {
+
+// The trees of an opened model file; OpenCV throws for a node of the wrong kind.
+BoostedModel ReadTrees(const cv::FileStorage& fs, const std::string& path) {
   CheckInput(static_cast<int>(fs["num_features"]) == kNumFeatures &&
                  static_cast<int>(fs["window_px"]) == kWindowPx &&
                  static_cast<int>(fs["object_px"]) == kObjectPx,
@@ -262,16 +256,41 @@ BoostedModel ReadBoostedModel(const std::string& path) {
     std::vector<BoostedTreeNode> tree(n);
     for (size_t i = 0; i < n; ++i) {
       const bool leaf = features[i] < 0;
-      CheckInput(features[i] < kNumFeatures &&
+      CheckInput(features[i] < kNumFeatures && std::isfinite(thresholds[i]) &&
+                     std::isfinite(values[i]) &&
                      (leaf || (left[i] > static_cast<int>(i) && left[i] < static_cast<int>(n) &&
                                right[i] > static_cast<int>(i) && right[i] < static_cast<int>(n))),
                  "detector model " + path + ": malformed tree node");
       tree[i] = {features[i], thresholds[i], left[i], right[i], values[i]};
     }
     model.trees.push_back(tree);
-    model.rejection_thresholds.push_back(static_cast<float>(t["rejection"].real()));
+    const double rejection = t["rejection"].real();
+    CheckInput(std::isfinite(rejection), "detector model " + path + ": malformed rejection");
+    model.rejection_thresholds.push_back(static_cast<float>(rejection));
   }
   return model;
+}
+
+}  // namespace
+
+BoostedModel ReadBoostedModel(const std::string& path) {
+  CheckRegularFile(path, "detector model file");
+  cv::FileStorage fs;
+  try {
+    fs.open(path, cv::FileStorage::READ);
+  } catch (const cv::Exception& e) {
+    // OpenCV's parse errors carry "FILE(LINE): problem" in e.func.
+    throw InputError("cannot parse the detector model " + path +
+                     (e.code == cv::Error::StsParseError ? " (" + e.func + ")" : ""));
+  } catch (const std::exception&) {  // std::length_error on an empty key
+    throw InputError("cannot parse the detector model " + path);
+  }
+  CheckInput(fs.isOpened(), "cannot read the detector model " + path);
+  try {
+    return ReadTrees(fs, path);
+  } catch (const cv::Exception&) {  // a node of the wrong kind (a nested list, a map)
+    throw InputError("detector model " + path + ": malformed tree");
+  }
 }
 
 }  // namespace drogue

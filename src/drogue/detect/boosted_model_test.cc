@@ -97,12 +97,36 @@ TEST(BoostedModel, SurvivesAWriteReadRoundTripAndRejectsBadFiles) {
   std::remove(path.c_str());
 
   EXPECT_THROW(ReadBoostedModel(testing::TempDir() + "/missing.yaml"), InputError);
-  const std::string bad = testing::TempDir() + "/bad_model.yaml";
-  std::FILE* file = std::fopen(bad.c_str(), "w");
-  std::fputs("%YAML:1.0\nnum_features: 3\n", file);
+  // Each a model the reader must refuse with an InputError naming the file: other
+  // features, a tree node that is a nested list, a value that is not finite.
+  const std::string header = "%YAML:1.0\nnum_features: 512\nwindow_px: 32\nobject_px: 24\n";
+  const std::string tree = "trees:\n  - { feature: [-1], threshold: [0.], left: [-1], right: [-1], ";
+  for (const std::string& text :
+       {std::string("%YAML:1.0\nnum_features: 3\n"),
+        header + tree + "value: [[1., 2.]], rejection: 0. }\n",
+        header + tree + "value: [.nan], rejection: 0. }\n",
+        header + tree + "value: [1.], rejection: .inf }\n"}) {
+    const std::string bad = testing::TempDir() + "/bad_model.yaml";
+    std::FILE* file = std::fopen(bad.c_str(), "w");
+    std::fputs(text.c_str(), file);
+    std::fclose(file);
+    try {
+      ReadBoostedModel(bad);
+      ADD_FAILURE() << "accepted: " << text;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(bad), std::string::npos) << e.what();
+    }
+    std::remove(bad.c_str());
+  }
+  const std::string good = testing::TempDir() + "/one_leaf_model.yaml";
+  std::FILE* file = std::fopen(good.c_str(), "w");
+  std::fputs((header + tree + "value: [1.5], rejection: -2. }\n").c_str(), file);
   std::fclose(file);
-  EXPECT_THROW(ReadBoostedModel(bad), InputError);
-  std::remove(bad.c_str());
+  const BoostedModel one_leaf = ReadBoostedModel(good);
+  ASSERT_EQ(one_leaf.trees.size(), 1u);
+  EXPECT_FLOAT_EQ(one_leaf.trees[0][0].value, 1.5f);
+  EXPECT_FLOAT_EQ(one_leaf.rejection_thresholds[0], -2.f);
+  std::remove(good.c_str());
   EXPECT_THROW(TrainBoostedModel(options, cv::Mat(), negatives), InputError);
   options.num_trees = 0;
   EXPECT_THROW(TrainBoostedModel(options, positives, negatives), InputError);

@@ -3,6 +3,8 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <cctype>
+#include <cstdint>
 #include <cstdio>
 #include <fstream>
 
@@ -63,6 +65,76 @@ std::optional<cv::Size> JpegSize(std::istream& in) {
   return std::nullopt;
 }
 
+// Little-endian unsigned integer of `bytes` bytes read from `in` (0 at the end of the file).
+std::uint32_t ReadLittleEndian(std::istream& in, int bytes) {
+  std::uint32_t value = 0;
+  for (int i = 0; i < bytes; ++i) value |= std::uint32_t{static_cast<std::uint8_t>(in.get())} << (8 * i);
+  return in ? value : 0;
+}
+
+// BMP: the file header (14 bytes), then the DIB header's size; a 12-byte core header holds
+// 16-bit width and height, the others 32-bit signed ones (a negative height is top-down).
+std::optional<cv::Size> BmpSize(std::istream& in) {
+  in.seekg(14);
+  const std::uint32_t header_bytes = ReadLittleEndian(in, 4);
+  if (header_bytes == 12) {
+    const std::uint32_t width = ReadLittleEndian(in, 2);
+    return SizeIfPositive(width, ReadLittleEndian(in, 2));
+  }
+  const auto width = static_cast<std::int32_t>(ReadLittleEndian(in, 4));
+  const auto height = static_cast<std::int32_t>(ReadLittleEndian(in, 4));
+  if (width <= 0 || height == 0 || height == INT32_MIN) return std::nullopt;
+  return SizeIfPositive(static_cast<std::uint32_t>(width),
+                        static_cast<std::uint32_t>(height < 0 ? -height : height));
+}
+
+// PNM (P1..P6): the magic, then width and height as decimal text, with '#' comments.
+std::optional<cv::Size> PnmSize(std::istream& in) {
+  in.seekg(2);
+  std::uint32_t values[2] = {0, 0};
+  for (std::uint32_t& value : values) {
+    int c = in.get();
+    while (c == '#' || std::isspace(c)) {
+      if (c == '#') {
+        while (c != '\n' && c != '\r' && c != EOF) c = in.get();
+      }
+      c = in.get();
+    }
+    int digits = 0;
+    for (; std::isdigit(c) && digits < 10; c = in.get(), ++digits) {
+      value = static_cast<std::uint32_t>(std::min<std::uint64_t>(
+          std::uint64_t{value} * 10 + static_cast<std::uint32_t>(c - '0'), 0xffffffffu));
+    }
+    if (digits == 0 || !(std::isspace(c) || c == '#')) return std::nullopt;
+    in.unget();
+  }
+  return SizeIfPositive(values[0], values[1]);
+}
+
+// TIFF (classic, either byte order): the first image file directory's ImageWidth (256) and
+// ImageLength (257) entries, SHORT or LONG.
+std::optional<cv::Size> TiffSize(std::istream& in, bool big_endian) {
+  const auto read = [&](int bytes) {
+    return big_endian ? ReadBigEndian(in, bytes) : ReadLittleEndian(in, bytes);
+  };
+  in.seekg(4);
+  in.seekg(read(4));
+  const std::uint32_t entries = read(2);
+  std::uint32_t width = 0, height = 0;
+  for (std::uint32_t i = 0; i < entries && in; ++i) {
+    const std::uint32_t tag = read(2);
+    const std::uint32_t type = read(2);
+    read(4);  // count
+    // A SHORT sits in the first two bytes of the four-byte value field.
+    const std::uint32_t value = read(type == 3 ? 2 : 4);
+    if (type == 3) read(2);
+    if (type != 3 && type != 4) continue;
+    if (tag == 256) width = value;
+    if (tag == 257) height = value;
+  }
+  return SizeIfPositive(width, height);
+}
+
 // Sends stderr (file descriptor 2) to /dev/null while alive. libpng's default warning and
 // error handlers, which OpenCV's PNG decoder keeps, print "libpng warning: ..." there.
 class StderrSilenced {
@@ -100,23 +172,29 @@ std::optional<cv::Size> ImageSizeFromHeader(const std::string& path) {
   if (static_cast<std::uint8_t>(magic[0]) == 0xFF && static_cast<std::uint8_t>(magic[1]) == 0xD8) {
     return JpegSize(in);
   }
+  const std::string start(magic, 4);
+  if (start.compare(0, 2, "BM") == 0) return BmpSize(in);
+  if (magic[0] == 'P' && magic[1] >= '1' && magic[1] <= '6') return PnmSize(in);
+  if (start == std::string("II*\0", 4)) return TiffSize(in, false);
+  if (start == std::string("MM\0*", 4)) return TiffSize(in, true);
   return std::nullopt;
 }
 
 cv::Mat ReadGrayImage(const std::string& path) {
   CheckRegularFile(path, "image file");
-  if (const std::optional<cv::Size> size = ImageSizeFromHeader(path)) {
-    CheckInput(static_cast<std::int64_t>(size->width) * size->height <= kMaxImagePixels,
-               path + ": the header claims " + std::to_string(size->width) + "x" +
-                   std::to_string(size->height) + " px, more than the limit of " +
-                   std::to_string(kMaxImagePixels) + " px");
-  }
+  const std::optional<cv::Size> size = ImageSizeFromHeader(path);
+  CheckInput(size.has_value(), path + ": not a PNG, JPEG, BMP, PGM/PPM or TIFF image (or its "
+                                      "header is damaged)");
+  CheckInput(static_cast<std::int64_t>(size->width) * size->height <= kMaxImagePixels,
+             path + ": the header claims " + std::to_string(size->width) + "x" +
+                 std::to_string(size->height) + " px, more than the limit of " +
+                 std::to_string(kMaxImagePixels) + " px");
   cv::Mat image;
   {
     const StderrSilenced silenced;
     try {
       image = cv::imread(path, cv::IMREAD_ANYDEPTH | cv::IMREAD_GRAYSCALE);
-    } catch (const cv::Exception&) {  // OpenCV's own size limit, for the other formats
+    } catch (const cv::Exception&) {  // an assertion of the decoder's
       image.release();
     }
   }

@@ -32,9 +32,41 @@ TEST(ImageSizeFromHeader, ReadsTheSizeOfAnEncodedPngAndJpeg) {
     EXPECT_EQ(ReadGrayImage(path).size(), cv::Size(37, 23)) << ext;
     fs::remove(path);
   }
-  const std::string bmp = Encoded(".bmp", image);
-  EXPECT_FALSE(ImageSizeFromHeader(bmp).has_value());  // left to the decoder
-  fs::remove(bmp);
+  for (const std::string ext : {".bmp", ".pgm", ".ppm", ".tiff"}) {
+    const std::string path = Encoded(ext, ext == ".ppm" ? cv::Mat(23, 37, CV_8UC3) : image);
+    EXPECT_EQ(ImageSizeFromHeader(path), cv::Size(37, 23)) << ext;
+    EXPECT_EQ(ReadGrayImage(path).size(), cv::Size(37, 23)) << ext;
+    fs::remove(path);
+  }
+  // A format whose header is not read is refused, not left to the decoder.
+  const std::string webp = Encoded(".webp", image);
+  EXPECT_FALSE(ImageSizeFromHeader(webp).has_value());
+  EXPECT_THROW(ReadGrayImage(webp), InputError);
+  fs::remove(webp);
+}
+
+TEST(ImageSizeFromHeader, ReadsABigEndianTiffAndAPnmWithComments) {
+  const std::string dir = fs::temp_directory_path().string() + "/drogue_image_io_test_" +
+                          std::to_string(getpid());
+  // Big-endian TIFF: header, then one directory of two entries, width SHORT 300 and
+  // height LONG 70000.
+  const std::string tiff = dir + ".tif";
+  {
+    std::ofstream out(tiff, std::ios::binary);
+    const unsigned char bytes[] = {'M', 'M', 0, 42, 0, 0, 0, 8, 0, 2,
+                                   1, 0, 0, 3, 0, 0, 0, 1, 0x01, 0x2C, 0, 0,
+                                   1, 1, 0, 4, 0, 0, 0, 1, 0, 1, 0x11, 0x70};
+    out.write(reinterpret_cast<const char*>(bytes), sizeof(bytes));
+  }
+  EXPECT_EQ(ImageSizeFromHeader(tiff), cv::Size(300, 70000));
+  fs::remove(tiff);
+  const std::string pgm = dir + ".pgm";
+  {
+    std::ofstream out(pgm, std::ios::binary);
+    out << "P5\n# a comment 9 9\n 640 # another\n480\n255\n";
+  }
+  EXPECT_EQ(ImageSizeFromHeader(pgm), cv::Size(640, 480));
+  fs::remove(pgm);
 }
 
 TEST(ReadGrayImage, RefusesAPngHeaderClaimingMoreThanTheLimit) {
@@ -53,6 +85,27 @@ TEST(ReadGrayImage, RefusesAPngHeaderClaimingMoreThanTheLimit) {
   } catch (const InputError& e) {
     EXPECT_EQ(std::string(e.what()), path + ": the header claims 100000x8192 px, more than the "
                                             "limit of 67108864 px");
+  }
+  fs::remove(path);
+}
+
+TEST(ReadGrayImage, RefusesABmpHeaderClaimingMoreThanTheLimit) {
+  // A real BMP, then its header's width and height (little-endian, at bytes 18 and 22)
+  // patched to 9000 x 9000: over our limit, under OpenCV's default one (2^30 px).
+  const std::string path = Encoded(".bmp", cv::Mat(4, 4, CV_8UC1, cv::Scalar(0)));
+  {
+    std::fstream file(path, std::ios::in | std::ios::out | std::ios::binary);
+    const char size[4] = {static_cast<char>(0x28), static_cast<char>(0x23), 0, 0};  // 9000
+    file.seekp(18);
+    file.write(size, 4);
+    file.write(size, 4);
+  }
+  try {
+    ReadGrayImage(path);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              path + ": the header claims 9000x9000 px, more than the limit of 67108864 px");
   }
   fs::remove(path);
 }
