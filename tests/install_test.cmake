@@ -5,7 +5,7 @@
 # the consumer project CONSUMER_DIR configured and built against that prefix alone and run
 # (it renders a smoke dataset and checks its center against the ground truth within
 # TOLERANCE_PX), then the installed `drogue locate` on the same frame, which must give the
-# same center: the same code on the same pixels.
+# same center: the same code on the same pixels; then that it reads the installed model.
 cmake_minimum_required(VERSION 3.25)
 
 function(run)
@@ -39,4 +39,14 @@ foreach(i 0 1)
     message(FATAL_ERROR "the consumer found\n${consumer}the installed drogue locate\n${run_out}")
   endif()
 endforeach()
+# The installed tool reads the installed model (P/share/drogue), not the source tree's: with
+# that copy damaged, detection fails naming it.
+set(model "${prefix}/share/drogue/detector/drogue_boost.yaml.gz")
+file(WRITE "${model}" "not a model")
+execute_process(COMMAND "${prefix}/bin/drogue" locate --calib "${smoke}/calib.yaml"
+                --left "${smoke}/left/000000.png" --right "${smoke}/right/000000.png"
+                RESULT_VARIABLE code ERROR_VARIABLE err OUTPUT_QUIET)
+if(NOT code EQUAL 2 OR NOT err MATCHES "share/drogue/detector/drogue_boost.yaml.gz")
+  message(FATAL_ERROR "the installed drogue did not read its installed model: exit ${code}\n${err}")
+endif()
 message(STATUS "installed package: ${consumer}")

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 
 #include <opencv2/imgproc.hpp>
 
@@ -61,7 +62,15 @@ std::unique_ptr<Detector> CreateDetector(const DetectorOptions& options) {
 }
 
 std::string DefaultDetectorModelPath() {
-  return std::string(DROGUE_DATA_DIR) + "/detector/drogue_boost.yaml.gz";
+  const std::filesystem::path model = "detector/drogue_boost.yaml.gz";
+  std::error_code error;
+  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", error);
+  if (!error) {
+    const std::filesystem::path installed =
+        exe.parent_path().parent_path() / "share/drogue" / model;
+    if (std::filesystem::is_regular_file(installed, error)) return installed.string();
+  }
+  return (std::filesystem::path(DROGUE_DATA_DIR) / model).string();
 }
 
 std::vector<Detection> ScanImage(const BoostedModel& model, const DetectorOptions& options,

@@ -73,7 +73,9 @@ class Detector {
 // InputError for bad options or an unreadable model.
 std::unique_ptr<Detector> CreateDetector(const DetectorOptions& options);
 
-// DROGUE_DATA_DIR/detector/drogue_boost.yaml.gz (the committed model).
+// The committed model, detector/drogue_boost.yaml.gz: the installed copy (P/share/drogue for
+// a program in P/bin, as `cmake --install` lays them out) when there is one, else the
+// source tree's data/.
 std::string DefaultDetectorModelPath();
 
 // Every window of the (already reduced) gray image that passes score_threshold, boxes in
