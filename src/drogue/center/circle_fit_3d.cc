@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <optional>
 #include <utility>
 
 #include "drogue/util/error.h"
@@ -40,6 +41,27 @@ struct CircleEdgeResidual {
 
   cv::Vec3d origin_, ray_;
   double focal_px_;
+};
+
+// The offset of the circle's center from the line through `point` along the circle's
+// normal, (C - point) x n / |n| (mm, its three components), times `weight_per_mm`.
+struct OnAxisResidual {
+  OnAxisResidual(const cv::Vec3d& point, double weight_per_mm)
+      : point_(point), weight_per_mm_(weight_per_mm) {}
+
+  template <typename T>
+  bool operator()(const T* center, const T* tilt, T* residual) const {
+    const T n[3] = {tilt[0], tilt[1], T(1)};
+    const T scale = T(weight_per_mm_) / ceres::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+    const T d[3] = {center[0] - point_[0], center[1] - point_[1], center[2] - point_[2]};
+    residual[0] = (d[1] * n[2] - d[2] * n[1]) * scale;
+    residual[1] = (d[2] * n[0] - d[0] * n[2]) * scale;
+    residual[2] = (d[0] * n[1] - d[1] * n[0]) * scale;
+    return true;
+  }
+
+  cv::Vec3d point_;
+  double weight_per_mm_;
 };
 
 // The problem of FitCircle3d: its parameters, one residual per edge point and its block.
@@ -156,12 +178,15 @@ void CircleFit3dOptions::Check() const {
   CheckInput(std::isfinite(huber_px) && huber_px > 0, "circle fit: huber_px must be positive");
   CheckInput(std::isfinite(parameter_tolerance) && parameter_tolerance > 0,
              "circle fit: parameter_tolerance must be positive");
+  CheckInput(std::isfinite(on_axis_weight) && on_axis_weight > 0,
+             "circle fit: on_axis_weight must be positive");
 }
 
 CircleFit3d FitCircle3d(const CircleFit3dOptions& options, const Rectification& rect,
                         const std::vector<cv::Point2d>& left_px,
                         const std::vector<cv::Point2d>& right_px,
-                        const cv::Vec3d& initial_center_rect_mm, double initial_radius_mm) {
+                        const cv::Vec3d& initial_center_rect_mm, double initial_radius_mm,
+                        const std::optional<cv::Vec3d>& axis_point_rect_mm) {
   options.Check();
   CircleFit3d out;
   CircleProblem p;
@@ -172,6 +197,14 @@ CircleFit3d FitCircle3d(const CircleFit3dOptions& options, const Rectification& 
   if (p.residuals.size() < 12) {
     out.message = "too few edge points for a 3D circle";
     return out;
+  }
+  if (axis_point_rect_mm) {
+    // In pixels at the point's depth, times on_axis_weight: stiff against the edges.
+    p.problem.AddResidualBlock(
+        new ceres::AutoDiffCostFunction<OnAxisResidual, 3, 3, 2>(new OnAxisResidual(
+            *axis_point_rect_mm,
+            options.on_axis_weight * rect.focal_px / (*axis_point_rect_mm)[2])),
+        nullptr, p.center.data(), p.tilt.data());
   }
   const InlierFit fit = SolveWithoutOutliers(options, p);
   if (!fit.converged) {

@@ -10,6 +10,7 @@
 // not its ellipse's center; the model makes no such approximation.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -25,6 +26,10 @@ struct CircleFit3dOptions {
   // Ceres stops when a step would change the parameters (mm) by less than this times their
   // norm, ratio (Ceres's default).
   double parameter_tolerance = 1e-8;
+  // With an axis point: weight of the center's distance from the axis (in pixels at the
+  // point's depth) against one edge point's residual; large, so that it is nearly a
+  // constraint.
+  double on_axis_weight = 100;
 
   void Check() const;
 };
@@ -49,14 +54,18 @@ struct CircleFit3d {
 // Fits the circle to `left_px` and `right_px` (rectified pixels of each camera) with Ceres
 // (Huber loss), starting from `initial_center_rect_mm`, normal (0, 0, 1) and
 // `initial_radius_mm`; the normal is parametrised as (tilt_x, tilt_y, 1) / |.|, so it cannot
-// lie in the image plane. After a fit, points beyond max(2 huber_px, 4.5 median residuals)
+// lie in the image plane. With `axis_point_rect_mm`, the circle is held coaxial with that
+// point: its center on the line through it along its normal (on_axis_weight), as the rim
+// of a drogue is with its coupling; the normal is then fixed by the parallax between the
+// two as well as by the circle's shape. After a fit, points beyond max(2 huber_px, 4.5 median residuals)
 // are dropped and the fit repeated (twice at most). Fails with fewer than 12
 // (inlier) points, when Ceres does not converge, or when the result is not a finite circle
 // in front of the cameras or has no covariance.
 CircleFit3d FitCircle3d(const CircleFit3dOptions& options, const Rectification& rect,
                         const std::vector<cv::Point2d>& left_px,
                         const std::vector<cv::Point2d>& right_px,
-                        const cv::Vec3d& initial_center_rect_mm, double initial_radius_mm);
+                        const cv::Vec3d& initial_center_rect_mm, double initial_radius_mm,
+                        const std::optional<cv::Vec3d>& axis_point_rect_mm = std::nullopt);
 
 // `count` points evenly spaced on the circle (center, normal, radius of `circle`), rectified
 // left frame, mm.

@@ -1,5 +1,6 @@
 #include "drogue/center/circle_fit_3d.h"
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -106,6 +107,39 @@ TEST(CircleFit3d, PredictsTheSpreadOfItsCenterAndNormalUnderNoise) {
   const double sample_normal_deg = std::sqrt(eigenvalues[0]) * 180 / CV_PI;
   EXPECT_NEAR(std::sqrt(predicted_normal_deg2 / kTrials) / sample_normal_deg, 1.0,
               kSigmaTolerance);
+}
+
+double AngleDeg(const cv::Vec3d& a, const cv::Vec3d& b) {
+  return std::acos(std::min(1.0, std::abs(a.dot(b)) / (cv::norm(a) * cv::norm(b)))) * 180 / CV_PI;
+}
+
+TEST(CircleFit3d, HeldCoaxialWithAPointPutsItsCenterOnThatPointsAxis) {
+  // A drogue's rim (300 mm, tilted ~10 deg) and the coupling's center 120 mm behind it on
+  // its axis. Exact edge points and the exact point: the circle to rounding. The point moved
+  // 1 mm across the axis: the circle's center stays on the axis through the point (the
+  // constraint is nearly hard), so the normal turns toward it by about atan(1 / 120).
+  const Rectification rect = TestRectification();
+  const CircleFit3d truth = TiltedCircle(300);
+  const cv::Vec3d hole_center = truth.center_rect_mm + 120 * truth.normal_rect;
+  std::mt19937 rng(7);
+  const EdgePoints points = Project(rect, truth, 120, 0, rng);
+  const cv::Vec3d start = truth.center_rect_mm + cv::Vec3d(5, -5, 60);
+  CircleFit3dOptions options;
+  options.parameter_tolerance = 1e-15;
+  const CircleFit3d fit =
+      FitCircle3d(options, rect, points.left_px, points.right_px, start, 280, hole_center);
+  ASSERT_TRUE(fit.success) << fit.message;
+  EXPECT_LT(cv::norm(fit.center_rect_mm - truth.center_rect_mm), 1e-6);
+  EXPECT_LT(cv::norm(fit.normal_rect - truth.normal_rect), 1e-9);
+
+  const cv::Vec3d across = cv::normalize(truth.normal_rect.cross(cv::Vec3d(0, 1, 0)));
+  const cv::Vec3d moved = hole_center + 1.0 * across;
+  const CircleFit3d held =
+      FitCircle3d(options, rect, points.left_px, points.right_px, start, 280, moved);
+  ASSERT_TRUE(held.success) << held.message;
+  EXPECT_LT(cv::norm((held.center_rect_mm - moved).cross(held.normal_rect)), 0.02);
+  EXPECT_NEAR(AngleDeg(held.normal_rect, truth.normal_rect), std::atan(1.0 / 120) * 180 / CV_PI,
+              0.15);
 }
 
 TEST(CircleFit3d, FailsWithTooFewEdgePoints) {

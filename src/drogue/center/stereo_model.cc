@@ -70,7 +70,8 @@ std::vector<cv::Point2d> Shifted(const std::vector<cv::Point2d>& points, cv::Poi
 // The 3D circle of two image ellipses (ROI pixels), started from their triangulation.
 CircleFit3d FitStereoCircle(const StereoModelOptions& options, const Rectification& rect,
                             const RoiPair& roi, const ImageEllipse& left,
-                            const ImageEllipse& right) {
+                            const ImageEllipse& right,
+                            const std::optional<cv::Vec3d>& axis_point_rect_mm = std::nullopt) {
   const cv::Point2d left_offset = roi.left_roi_rect_px.tl(),
                     right_offset = roi.right_roi_rect_px.tl();
   const cv::Point2d left_center = left.ellipse.center_px + left_offset;
@@ -89,7 +90,7 @@ CircleFit3d FitStereoCircle(const StereoModelOptions& options, const Rectificati
                                       right.ellipse.semi_axis1_px + right.ellipse.semi_axis2_px);
   return FitCircle3d(options.circle_fit, rect, Shifted(left.inliers_px, left_offset),
                      Shifted(right.inliers_px, right_offset), initial_center,
-                     semi_axes_px * z_mm / rect.focal_px);
+                     semi_axes_px * z_mm / rect.focal_px, axis_point_rect_mm);
 }
 
 // Right ROI column of a left ROI column at disparity d is x + ShiftPx(roi) - d.
@@ -232,11 +233,13 @@ void SetCenter(const CenterInput& input, const CircleFit3d& circle, double corre
   result.sigma_px = std::sqrt(0.5 * correlation * (covariance_px(0, 0) + covariance_px(1, 1)));
 }
 
-// The outline's 3D circle: its ellipse in the left ROI from the ROI center, in the right ROI
-// from the left ROI center shifted by the best whole-ROI disparity (ZNCC of the ROIs reduced
-// by 8); nullopt when a step fails.
+// The outline's 3D circle, coaxial with the hole's (its center on the line through
+// `hole_center_rect_mm` along its normal): its ellipse in the left ROI from the ROI center, in
+// the right ROI from the left ROI center shifted by the best whole-ROI disparity (ZNCC of the
+// ROIs reduced by 8); nullopt when a step fails.
 std::optional<CircleFit3d> FitOutlineCircle(const StereoModelOptions& options,
-                                            const Rectification& rect, const RoiPair& roi) {
+                                            const Rectification& rect, const RoiPair& roi,
+                                            const cv::Vec3d& hole_center_rect_mm) {
   const cv::Point2d left_roi_center((roi.left.cols - 1) / 2.0, (roi.left.rows - 1) / 2.0);
   const ImageEllipse left =
       FitOutlineEllipse(options.hole, roi.left, left_roi_center, roi.left.size());
@@ -257,7 +260,8 @@ std::optional<CircleFit3d> FitOutlineCircle(const StereoModelOptions& options,
   const ImageEllipse right = FitOutlineEllipse(
       options.hole, roi.right, cv::Point2d(right_center_x, left_roi_center.y), roi.left.size());
   if (!right.success) return std::nullopt;
-  const CircleFit3d circle = FitStereoCircle(options, rect, roi, left, right);
+  const CircleFit3d circle =
+      FitStereoCircle(options, rect, roi, left, right, hole_center_rect_mm);
   if (!circle.success) return std::nullopt;
   return circle;
 }
@@ -309,16 +313,16 @@ CenterResult StereoModelCenterEstimator::Estimate(const CenterInput& input) cons
   const double correlation = EdgeCorrelation(options_, input.rect, *circle);
   SetCenter(input, *circle, correlation, result);
 
-  // The axis: from the outline's 3D center to the hole's, or the hole's normal if it is well
-  // determined (the header's rule), or none.
+  // The axis: the normal of the outline's circle held coaxial with the hole's, or the hole's
+  // normal if it is well determined (the header's rule), or none.
   std::optional<cv::Vec3d> axis_rect;
   if (std::sqrt(correlation) * circle->normal_sigma_deg <= options_.max_hole_axis_sigma_deg)
     axis_rect = circle->normal_rect;
-  if (const std::optional<CircleFit3d> outline = FitOutlineCircle(options_, input.rect, roi)) {
+  if (const std::optional<CircleFit3d> outline =
+          FitOutlineCircle(options_, input.rect, roi, circle->center_rect_mm)) {
     if (outline->rms_px <= options_.max_outline_rms_px)
       result.outline_box_px = RawLeftBoxOfCircle(input.rig, input.rect, *outline);
-    if (outline->rms_px <= options_.max_outline_axis_rms_px)
-      axis_rect = cv::normalize(circle->center_rect_mm - outline->center_rect_mm);
+    if (outline->rms_px <= options_.max_outline_axis_rms_px) axis_rect = outline->normal_rect;
   }
   if (axis_rect) {
     if ((*axis_rect)[2] < 0) axis_rect = -*axis_rect;

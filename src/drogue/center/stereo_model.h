@@ -15,9 +15,12 @@
 //    the triangulated ellipse centers; it must explain both images (residual RMS, radius,
 //    distance of its projection from each image's ellipse).
 // The drogue's outline (hole_finding.h; its right-image rays start at the left ROI center
-// shifted by a ZNCC match of the whole reduced ROI) gets the same 3D circle fit; the axis is
-// the direction from the outline's center to the hole's, and the box of the outline circle's
-// image is outline_box_px.
+// shifted by a ZNCC match of the whole reduced ROI) gets the same 3D circle fit, held coaxial
+// with the hole's circle (the coupling sits on the rim's axis): its center on the line
+// through the hole's center along its normal. The axis is that normal, fixed by the parallax
+// between the rim and the coupling as well as by the rim's shape (a free rim circle's normal
+// is poorly fixed near frontal, and an outline partly lost against the background moves its
+// center); the box of the outline circle's image is outline_box_px.
 // The axis is reported only when it is known to a few degrees: from the outline when its
 // fit succeeds with an RMS residual of at most max_outline_axis_rms_px (an outline fit with
 // a larger RMS is pulled by background edges, and its center with it); otherwise from the
