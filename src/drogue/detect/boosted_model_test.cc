@@ -1,5 +1,6 @@
 #include "drogue/detect/boosted_model.h"
 
+#include <cmath>
 #include <cstdio>
 
 #include <gtest/gtest.h>
@@ -51,6 +52,55 @@ TEST(ChannelFeatures, CropAtLevelOneMatchesTheWholeImageChannels) {
   // Window (48, 40) holds the object square of side kObjectPx centered at (64, 56).
   CropWindowFeatures(image, {64, 56}, kObjectPx, false, from_crop.data());
   for (int f = 0; f < kNumFeatures; ++f) EXPECT_NEAR(from_scan[f], from_crop[f], 1e-5) << f;
+}
+
+TEST(ChannelFeatures, OrientationBinIsAtan2sBinAlsoAtTheEdges) {
+  const auto atan_bin = [](float gx, float gy) {
+    float angle = std::atan2(gy, gx);
+    if (angle < 0) angle += static_cast<float>(CV_PI);
+    return std::min(kNumOrientations - 1, static_cast<int>(angle * (kNumOrientations / CV_PI)));
+  };
+  std::vector<cv::Vec2f> gradients = {{0, 0}, {-0.f, 0}, {0, -0.f}, {-0.f, -0.f}, {1, 0},
+                                      {-1, 0}, {1, -0.f}, {-1, -0.f}, {0, 1}, {0, -1}};
+  cv::RNG rng(3);
+  for (int i = 0; i < 100000; ++i) {
+    gradients.push_back({rng.uniform(-1.f, 1.f), rng.uniform(-1.f, 1.f)});
+  }
+  // On and a few ulps beside every edge k π/6, at several magnitudes.
+  for (int k = 0; k <= 2 * kNumOrientations; ++k) {
+    for (const double magnitude : {1e-6, 0.01, 1.0, 3.0}) {
+      for (const double ulps : {-4, -1, 0, 1, 4}) {
+        const double angle = k * CV_PI / kNumOrientations + ulps * 1e-7;
+        gradients.push_back({static_cast<float>(magnitude * std::cos(angle)),
+                             static_cast<float>(magnitude * std::sin(angle))});
+      }
+    }
+  }
+  for (const cv::Vec2f& g : gradients) {
+    EXPECT_EQ(OrientationBin(g[0], g[1]), atan_bin(g[0], g[1])) << g;
+  }
+}
+
+TEST(ChannelFeatures, ACoarserGridSamplesTheSameCells) {
+  constexpr double kTolerance = 1e-6;  // float round-off of other summation orders
+  cv::RNG rng(7);
+  const cv::Mat image = SyntheticWindowImage(rng, true, 20);
+  const Channels fine = ComputeChannels(image, 1);
+  for (const int grid_px : {2, 4}) {
+    const Channels coarse = ComputeChannels(image, grid_px);
+    ASSERT_EQ(coarse.planes.size(), fine.planes.size());
+    for (size_t c = 0; c < fine.planes.size(); ++c) {
+      ASSERT_EQ(coarse.planes[c].cols, (image.cols - kCellPx) / grid_px + 1);
+      for (int v = 0; v < coarse.planes[c].rows; ++v) {
+        for (int u = 0; u < coarse.planes[c].cols; ++u) {
+          ASSERT_NEAR(coarse.planes[c].at<float>(v, u),
+                      fine.planes[c].at<float>(v * grid_px, u * grid_px), kTolerance)
+              << "grid " << grid_px << " channel " << c << " at " << u << ", " << v;
+        }
+      }
+    }
+  }
+  EXPECT_THROW(ComputeChannels(image, 3), InputError);
 }
 
 TEST(BoostedModel, SeparatesHeldOutRingsFromBackgroundAndIsDeterministic) {

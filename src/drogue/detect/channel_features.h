@@ -21,23 +21,37 @@ constexpr int kObjectPx = 24;                 // object box side inside the wind
 constexpr int kCellPx = 4;                    // aggregation cell side, level px
 constexpr int kCells = kWindowPx / kCellPx;   // cells per window side
 constexpr int kNumChannels = 8;               // gray, magnitude, 6 orientations
+constexpr int kNumOrientations = kNumChannels - 2;
 constexpr int kNumFeatures = kNumChannels * kCells * kCells;
 
-// The kNumChannels aggregated channels of an 8-bit gray image, CV_32FC1 of its size: at
-// (x, y) the mean of the channel over the cell [x, x + kCellPx) × [y, y + kCellPx).
-std::vector<cv::Mat> ComputeChannels(const cv::Mat& gray8);
+// The cell means of the kNumChannels channels of an image at every grid_px-th pixel: element
+// (u, v) of a plane (CV_32FC1, all of one size) is the mean of that channel over the cell
+// [u g, u g + kCellPx) × [v g, v g + kCellPx), g = grid_px, for every such cell inside the
+// image. A scan with a window step that is a multiple of g needs no other cells.
+struct Channels {
+  int grid_px = 1;
+  std::vector<cv::Mat> planes;
+};
 
-// The features of the window whose upper-left pixel is (x0, y0): feature
-// c * kCells² + i * kCells + j is channel c at (x0 + j * kCellPx, y0 + i * kCellPx). The
-// window must lie inside the channels.
-void WindowFeatures(const std::vector<cv::Mat>& channels, int x0, int y0, float* features);
+// The channels of an 8-bit gray image of at least kCellPx × kCellPx; grid_px divides kCellPx.
+Channels ComputeChannels(const cv::Mat& gray8, int grid_px = 1);
 
-// Offsets of every feature from the window's upper-left pixel in a channel plane of row
-// stride `stride` floats, and its channel: for scanning without copying features.
+// The orientation bin in [0, kNumOrientations) of the gradient (gx, gy): its angle folded to
+// [0, π), over π / kNumOrientations, rounded down (atan2's angle, computed without atan2
+// away from the bin edges).
+int OrientationBin(float gx, float gy);
+
+// The features of the window whose upper-left pixel is (x0, y0), multiples of grid_px:
+// feature c * kCells² + i * kCells + j is channel c's cell at (x0 + j * kCellPx,
+// y0 + i * kCellPx). The window must lie inside the image.
+void WindowFeatures(const Channels& channels, int x0, int y0, float* features);
+
+// Offsets of every feature from the window's upper-left element in the planes of `channels`,
+// and its channel: for scanning without copying features.
 struct FeatureLayout {
   std::vector<int> channel;
   std::vector<int> offset;
 };
-FeatureLayout MakeFeatureLayout(int stride);
+FeatureLayout MakeFeatureLayout(const Channels& channels);
 
 }  // namespace drogue

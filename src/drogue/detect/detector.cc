@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 
 #include <opencv2/imgproc.hpp>
 
@@ -64,44 +65,55 @@ std::string DefaultDetectorModelPath() {
   return std::string(DROGUE_DATA_DIR) + "/detector/drogue_boost.yaml.gz";
 }
 
-std::vector<Detection> ScanImage(const BoostedModel& model, const DetectorOptions& options,
-                                 const cv::Mat& gray, int* windows_scanned) {
-  options.Check();
-  CheckInput(!gray.empty() && gray.type() == CV_8UC1,
-             "ScanImage: the image must be a non-empty 8-bit gray image");
+std::vector<ScanLevel> MakeScanPyramid(const DetectorOptions& options, const cv::Mat& gray) {
   constexpr int kMarginPx = (kWindowPx - kObjectPx) / 2;
-  std::vector<Detection> detections;
-  int scanned = 0;
+  std::vector<ScanLevel> levels;
   // Level factor f: one level pixel is f pixels of `gray`; the object is kObjectPx * f.
   const double s = options.resize_scale;
   for (double f = options.min_box_px / (s * kObjectPx); f * kObjectPx * s <= options.max_box_px;
        f *= options.scale_step) {
     const cv::Size level_size(cvRound(gray.cols / f), cvRound(gray.rows / f));
     if (level_size.width < kObjectPx || level_size.height < kObjectPx) break;
-    cv::Mat level;
-    cv::resize(gray, level, level_size, 0, 0, f > 1 ? cv::INTER_AREA : cv::INTER_LINEAR);
-    const double fx = static_cast<double>(gray.cols) / level_size.width;
-    const double fy = static_cast<double>(gray.rows) / level_size.height;
+    ScanLevel level;
+    cv::resize(gray, level.image, level_size, 0, 0, f > 1 ? cv::INTER_AREA : cv::INTER_LINEAR);
+    level.fx = static_cast<double>(gray.cols) / level_size.width;
+    level.fy = static_cast<double>(gray.rows) / level_size.height;
     // Border replicated by the window's margin, so that a drogue touching the border can
     // still sit in the center of a window (training crops replicate the border too).
-    cv::copyMakeBorder(level, level, kMarginPx, kMarginPx, kMarginPx, kMarginPx,
+    cv::copyMakeBorder(level.image, level.image, kMarginPx, kMarginPx, kMarginPx, kMarginPx,
                        cv::BORDER_REPLICATE);
-    const std::vector<cv::Mat> channels = ComputeChannels(level);
-    const int stride = static_cast<int>(channels[0].step1());
-    const FeatureLayout layout = MakeFeatureLayout(stride);
+    levels.push_back(std::move(level));
+  }
+  return levels;
+}
+
+std::vector<Detection> ScanImage(const BoostedModel& model, const DetectorOptions& options,
+                                 const cv::Mat& gray, int* windows_scanned) {
+  options.Check();
+  CheckInput(!gray.empty() && gray.type() == CV_8UC1,
+             "ScanImage: the image must be a non-empty 8-bit gray image");
+  // Windows start on multiples of the stride: the channels are needed only at those.
+  const int grid_px = std::gcd(options.stride_px, kCellPx);
+  std::vector<Detection> detections;
+  int scanned = 0;
+  for (const ScanLevel& level : MakeScanPyramid(options, gray)) {
+    const Channels channels = ComputeChannels(level.image, grid_px);
+    const FeatureLayout layout = MakeFeatureLayout(channels);
+    const int stride = static_cast<int>(channels.planes[0].step1());
     std::vector<const float*> planes;
-    for (const cv::Mat& channel : channels) planes.push_back(channel.ptr<float>());
-    for (int y0 = 0; y0 + kWindowPx <= level.rows; y0 += options.stride_px) {
-      for (int x0 = 0; x0 + kWindowPx <= level.cols; x0 += options.stride_px) {
+    for (const cv::Mat& plane : channels.planes) planes.push_back(plane.ptr<float>());
+    for (int y0 = 0; y0 + kWindowPx <= level.image.rows; y0 += options.stride_px) {
+      for (int x0 = 0; x0 + kWindowPx <= level.image.cols; x0 += options.stride_px) {
         ++scanned;
-        const int base = y0 * stride + x0;
+        const int base = y0 / grid_px * stride + x0 / grid_px;
         const auto feature = [&](int f_index) {
           return planes[layout.channel[f_index]][base + layout.offset[f_index]];
         };
         float score = 0;
         if (!model.Score(feature, &score) || score < options.score_threshold) continue;
-        detections.push_back({cv::Rect2d(x0 * fx, y0 * fy, kObjectPx * fx, kObjectPx * fy),
-                              score});
+        detections.push_back(
+            {cv::Rect2d(x0 * level.fx, y0 * level.fy, kObjectPx * level.fx, kObjectPx * level.fy),
+             score});
       }
     }
   }

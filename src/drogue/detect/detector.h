@@ -76,6 +76,15 @@ std::unique_ptr<Detector> CreateDetector(const DetectorOptions& options);
 // DROGUE_DATA_DIR/detector/drogue_boost.yaml.gz (the committed model).
 std::string DefaultDetectorModelPath();
 
+// The pyramid ScanImage scans: the reduced gray image resampled so that the object side
+// kObjectPx covers every size from min_box_px to max_box_px in steps of scale_step, each
+// level bordered by the window's margin (replicated); fx, fy: gray px per level px.
+struct ScanLevel {
+  cv::Mat image;
+  double fx = 1, fy = 1;
+};
+std::vector<ScanLevel> MakeScanPyramid(const DetectorOptions& options, const cv::Mat& gray);
+
 // Every window of the (already reduced) gray image that passes score_threshold, boxes in
 // that image's pixels, before NMS; `windows_scanned` counts the windows tried. Used by the
 // detector and by training to mine hard negatives.

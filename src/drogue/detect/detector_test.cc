@@ -4,8 +4,10 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "drogue/detect/channel_features.h"
 #include "drogue/training/detector_training.h"
 #include "drogue/util/error.h"
+#include "drogue/util/image.h"
 
 namespace drogue {
 namespace {
@@ -58,6 +60,75 @@ TEST(Detector, IsDeterministic) {
     EXPECT_EQ(a.detections[k].score, b.detections[k].score);
   }
   EXPECT_EQ(a.windows_scanned, b.windows_scanned);
+}
+
+// The channels as first defined, straightforwardly: the orientation from atan2, every
+// channel a full plane, cell means by a box filter at every pixel.
+std::vector<cv::Mat> ReferenceChannels(const cv::Mat& gray8) {
+  cv::Mat gray, gx, gy, magnitude, local_mean;
+  gray8.convertTo(gray, CV_32F, 1.0 / 255);
+  cv::Sobel(gray, gx, CV_32F, 1, 0, 3, 1.0 / 8, 0, cv::BORDER_REFLECT);
+  cv::Sobel(gray, gy, CV_32F, 0, 1, 3, 1.0 / 8, 0, cv::BORDER_REFLECT);
+  cv::magnitude(gx, gy, magnitude);
+  cv::boxFilter(magnitude, local_mean, CV_32F, {11, 11}, {-1, -1}, true, cv::BORDER_REFLECT);
+  magnitude /= local_mean + 0.01f;
+  std::vector<cv::Mat> channels = {gray, magnitude};
+  for (int k = 0; k < kNumOrientations; ++k) channels.push_back(cv::Mat::zeros(gray.size(), CV_32F));
+  for (int y = 0; y < gray.rows; ++y) {
+    for (int x = 0; x < gray.cols; ++x) {
+      float angle = std::atan2(gy.at<float>(y, x), gx.at<float>(y, x));
+      if (angle < 0) angle += static_cast<float>(CV_PI);
+      const int bin = std::min(kNumOrientations - 1,
+                               static_cast<int>(angle * (kNumOrientations / CV_PI)));
+      channels[2 + bin].at<float>(y, x) = magnitude.at<float>(y, x);
+    }
+  }
+  for (cv::Mat& channel : channels) {
+    cv::boxFilter(channel, channel, CV_32F, {kCellPx, kCellPx}, {0, 0}, true, cv::BORDER_REFLECT);
+  }
+  return channels;
+}
+
+TEST(ScanImage, FindsTheWindowsAndScoresOfAStraightforwardScan) {
+  constexpr double kMinIou = 0.9;         // of a window with the reference's
+  constexpr double kScoreTolerance = 1e-3;  // float round-off of other summation orders
+  const DetectorScene scene = RenderDetectorScene({}, true, true, kHeldOutSeed, 0);
+  ASSERT_TRUE(scene.box_full_px);
+  const BoostedModel model = ReadBoostedModel(DefaultDetectorModelPath());
+  DetectorOptions options;
+  options.score_threshold = 0;  // many windows, not only the drogue's
+  const cv::Mat gray = ReduceImage(scene.left_gray_full, options.resize_scale);
+
+  std::vector<Detection> reference;
+  for (const ScanLevel& level : MakeScanPyramid(options, gray)) {
+    const std::vector<cv::Mat> channels = ReferenceChannels(level.image);
+    for (int y0 = 0; y0 + kWindowPx <= level.image.rows; y0 += options.stride_px) {
+      for (int x0 = 0; x0 + kWindowPx <= level.image.cols; x0 += options.stride_px) {
+        const auto feature = [&](int f) {
+          const int c = f / (kCells * kCells), i = f / kCells % kCells, j = f % kCells;
+          return channels[c].at<float>(y0 + i * kCellPx, x0 + j * kCellPx);
+        };
+        float score = 0;
+        if (!model.Score(feature, &score) || score < options.score_threshold) continue;
+        reference.push_back(
+            {{x0 * level.fx, y0 * level.fy, kObjectPx * level.fx, kObjectPx * level.fy}, score});
+      }
+    }
+  }
+  const std::vector<Detection> fast = ScanImage(model, options, gray);
+  ASSERT_EQ(fast.size(), reference.size());
+  ASSERT_GT(fast.size(), 10u);
+  for (size_t k = 0; k < fast.size(); ++k) {  // both in scan order
+    EXPECT_GE(IntersectionOverUnion(fast[k].box_full_px, reference[k].box_full_px), kMinIou);
+    EXPECT_NEAR(fast[k].score, reference[k].score, kScoreTolerance) << k;
+  }
+  // The best of them is the drogue (the reduced image's box is the full one / resize_scale).
+  const Detection best = SuppressNonMaxima(fast, options.nms_iou, 1)[0];
+  const cv::Rect2d truth = *scene.box_full_px;
+  const double s = options.resize_scale;
+  EXPECT_GE(IntersectionOverUnion(best.box_full_px,
+                                  {truth.x / s, truth.y / s, truth.width / s, truth.height / s}),
+            0.5);
 }
 
 TEST(SuppressNonMaxima, KeepsTheBestOfOverlappingBoxes) {
