@@ -1,4 +1,4 @@
-drogue_add_module(detect SRCS channel_features.cc boosted_model.cc detector.cc
+drogue_add_module(detect SRCS channel_features.cc boosted_model.cc detector.cc resize_area.cc
   DEPS drogue_util ${OpenCV_LIBS})
 target_compile_definitions(drogue_detect PRIVATE DROGUE_DATA_DIR="${DROGUE_DATA_DIR}")
 # The tests take their inputs from detector training's renders (a test-only dependency).

@@ -7,6 +7,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "drogue/detect/channel_features.h"
+#include "drogue/detect/resize_area.h"
 #include "drogue/util/error.h"
 #include "drogue/util/image.h"
 
@@ -75,7 +76,11 @@ std::vector<ScanLevel> MakeScanPyramid(const DetectorOptions& options, const cv:
     const cv::Size level_size(cvRound(gray.cols / f), cvRound(gray.rows / f));
     if (level_size.width < kObjectPx || level_size.height < kObjectPx) break;
     ScanLevel level;
-    cv::resize(gray, level.image, level_size, 0, 0, f > 1 ? cv::INTER_AREA : cv::INTER_LINEAR);
+    if (f > 1 && level_size != gray.size()) {
+      level.image = ResizeArea(gray, level_size);  // cv::INTER_AREA's result
+    } else {
+      cv::resize(gray, level.image, level_size, 0, 0, cv::INTER_LINEAR);
+    }
     level.fx = static_cast<double>(gray.cols) / level_size.width;
     level.fy = static_cast<double>(gray.rows) / level_size.height;
     // Border replicated by the window's margin, so that a drogue touching the border can

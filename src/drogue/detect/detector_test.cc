@@ -5,6 +5,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "drogue/detect/channel_features.h"
+#include "drogue/detect/resize_area.h"
 #include "drogue/training/detector_training.h"
 #include "drogue/util/error.h"
 #include "drogue/util/image.h"
@@ -129,6 +130,23 @@ TEST(ScanImage, FindsTheWindowsAndScoresOfAStraightforwardScan) {
   EXPECT_GE(IntersectionOverUnion(best.box_full_px,
                                   {truth.x / s, truth.y / s, truth.width / s, truth.height / s}),
             0.5);
+}
+
+TEST(ResizeArea, IsCvResizeInterAreaBitForBit) {
+  cv::Mat image(364, 484, CV_8UC1);
+  cv::RNG(11).fill(image, cv::RNG::UNIFORM, 0, 256);
+  cv::GaussianBlur(image, image, {0, 0}, 1.5);
+  std::vector<cv::Size> sizes = {{483, 364}, {484, 363}, {100, 364}, {1, 1}, {7, 300}};
+  for (const ScanLevel& level : MakeScanPyramid({}, image)) {
+    sizes.push_back(level.image.size() - cv::Size(kWindowPx - kObjectPx, kWindowPx - kObjectPx));
+  }
+  for (const cv::Size& size : sizes) {
+    cv::Mat expected;
+    cv::resize(image, expected, size, 0, 0, cv::INTER_AREA);
+    EXPECT_EQ(cv::norm(ResizeArea(image, size), expected, cv::NORM_INF), 0) << size;
+  }
+  EXPECT_THROW(ResizeArea(image, image.size()), InputError);
+  EXPECT_THROW(ResizeArea(image, {485, 100}), InputError);
 }
 
 TEST(SuppressNonMaxima, KeepsTheBestOfOverlappingBoxes) {
