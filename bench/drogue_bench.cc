@@ -107,7 +107,13 @@ void BM_Detect(benchmark::State& state) {
     state.SkipWithError(e.what());
     return;
   }
-  for (auto _ : state) benchmark::DoNotOptimize(detector->Detect(f.frame.left));
+  int windows = 0;
+  for (auto _ : state) {
+    const DetectionResult result = detector->Detect(f.frame.left);
+    windows = result.windows_scanned;
+    benchmark::DoNotOptimize(result);
+  }
+  state.SetLabel(std::to_string(windows) + " windows");
 }
 BENCHMARK(BM_Detect)->Unit(benchmark::kMillisecond);
 
