@@ -68,7 +68,8 @@ void AddRenderCommand(CLI::App& app) {
   auto args = std::make_shared<RenderArgs>();
   CLI::App* cmd = app.add_subcommand(
       "render",
-      "Render a simulated stereo scenario (ray-cast drogue, photo background, sensor noise) "
+      "Render a simulated stereo scenario (ray-cast drogue, photo or sky background, sensor "
+      "model) "
       "into a dataset directory: OUT/calib.yaml, OUT/left/NNNNNN.png, OUT/right/NNNNNN.png, "
       "OUT/groundtruth.csv (frame,u,v,X,Y,Z,ax,ay,az: the coupling center in raw left "
       "pixels and in the left frame, mm, and the drogue axis; a frame has a row only when "
@@ -77,7 +78,9 @@ void AddRenderCommand(CLI::App& app) {
       "noise, light), sequence (smooth approach), and for stage 1: enter-leave (the drogue "
       "leaves and re-enters the view), fast (30-60 px/frame), scale (4 m to 1.5 m and back), "
       "attitude (yaw and pitch swings to +-15 deg), occlusion (the refueling probe closes in "
-      "and covers the coupling); negatives (no drogue); smoke (2 frames). Each is described "
+      "and covers the coupling); negatives (no drogue); smoke (2 frames); and for real-world "
+      "appearance: glare, backlit, motion-blur, exposure, compressed, realistic (a seeded "
+      "random mix of all). Each is described "
       "in src/drogue/sim/scenario_library.h. Prints a one-line JSON summary on stdout, progress on "
       "stderr.");
   std::string names;
@@ -106,7 +109,18 @@ void AddRenderCommand(CLI::App& app) {
       "  offsets           X = 0, +-200, +-400 and Y = +-200, +-400 at 2000 mm, 9 frames\n"
       "  hard              40 random frames: attitude +-15 deg, 1500..4000 mm, strong noise\n"
       "  sequence          30 frames of smooth approach 3000 -> 1800 mm, for tracking\n"
-      "  negatives         20 background-only frames, for detector training");
+      "  negatives         20 background-only frames, for detector training\n"
+      "Appearance (sky, sun, materials, sensor effects; the ground truth stays exact; with\n"
+      "motion blur it is the pose at mid-exposure):\n"
+      "  glare             40 frames: metal coupling, glossy canopy panels, sun behind the rig\n"
+      "                    5-40 deg off axis (glints, a partly lit bore), sky\n"
+      "  backlit           40 frames: the sun ahead, 3-22 deg off axis, bright sky and halo\n"
+      "  motion-blur       40 frames: figure eight up to ~0.9 m/s, exposure 4-10 ms\n"
+      "  exposure          40 frames: gains 0.5..2, left/right differ by up to 2x, vignetting\n"
+      "  compressed        40 frames: JPEG quality 15..60\n"
+      "  realistic         60 frames: a random mix of all (sky, tanker, sun, blur, defocus,\n"
+      "                    gains, vignetting, JPEG), one seed\n"
+      "The appearance keys of a scenario file: src/drogue/sim/scenario_file.h.");
   cmd->callback([args, seed, scenario, file]() {
     CheckInput(scenario->count() + file->count() == 1,
                "render: give exactly one of --scenario NAME or --scenario-file FILE");

@@ -59,6 +59,20 @@ double SurfaceTexture(const DrogueModel& model, const cv::Vec3d& p) {
   return value;
 }
 
+// The paint of the stripe `band` of the canopy panel holding `p`: a panel is one paint
+// (drawn once) or striped (a paint per stripe), by hashes of (seed, panel, stripe).
+double PanelAlbedo(const DrogueModel& model, const cv::Vec3d& p, int band) {
+  const double spacing = 2 * CV_PI / model.num_struts;
+  const double angle = std::atan2(p[1], p[0]) - spacing / 2;  // panels between the struts
+  const auto panel = static_cast<std::uint64_t>(
+      (static_cast<int>(std::floor(angle / spacing)) % model.num_struts + model.num_struts) %
+      model.num_struts);
+  const std::uint64_t panel_hash = SplitMix64(SplitMix64(model.panel_pattern_seed) ^ panel);
+  const bool striped = panel_hash % 3 != 0;
+  const std::uint64_t paint = striped ? SplitMix64(panel_hash ^ static_cast<std::uint64_t>(band + 1))
+                                      : panel_hash >> 8;
+  return kCanopyPaintAlbedos[paint % 4];
+}
 
 cv::Vec3d FaceTowards(const cv::Vec3d& normal, const cv::Vec3d& direction) {
   return normal.dot(direction) > 0 ? -normal : normal;
@@ -97,6 +111,21 @@ void DrogueModel::Check() const {
   CheckInput(texture_cell_mm > 0, "drogue model: texture_cell_mm must be positive");
   CheckInput(wall_texture_albedo >= 0 && wall_texture_albedo <= 0.5,
              "drogue model: wall_texture_albedo must be in [0, 0.5]");
+  CheckInput(panel_pattern_seed == 0 || num_struts >= 1,
+             "drogue model: panel_pattern_seed needs num_struts >= 1 (the ribs between panels)");
+  for (const auto& [value, name] : {std::pair{coupling_specular, "coupling_specular"},
+                                    {canopy_specular, "canopy_specular"},
+                                    {bore_albedo, "bore_albedo"}}) {
+    CheckInput(value >= 0 && value <= 1, std::string("drogue model: ") + name + " must be in [0, 1]");
+  }
+  for (const auto& [value, name] : {std::pair{coupling_roughness, "coupling_roughness"},
+                                    {canopy_roughness, "canopy_roughness"}}) {
+    CheckInput(value > 0 && value <= 1, std::string("drogue model: ") + name + " must be in (0, 1]");
+  }
+  CheckInput(coupling_bevel_deg >= 0 && coupling_bevel_deg <= 60,
+             "drogue model: coupling_bevel_deg must be in [0, 60]");
+  CheckInput(bore_depth_mm >= 0 && bore_depth_mm <= 1000,
+             "drogue model: bore_depth_mm must be in [0, 1000]");
 }
 
 cv::Point3d CouplingCenterInLeftMm(const DrogueModel& model, const DroguePose& pose) {
@@ -194,7 +223,53 @@ DrogueHit IntersectDrogue(const DrogueModel& model, const cv::Vec3d& o, const cv
 
   if (best.surface == DrogueSurface::kNone) return DrogueHit{};
   best.albedo = DrogueAlbedo(model, best.surface, best.point_in_drogue_mm);
+  const cv::Vec3d& p = best.point_in_drogue_mm;
+  if (best.surface == DrogueSurface::kCouplingFace) {
+    const double r = std::hypot(p[0], p[1]);
+    best.in_hole = r < model.hole_diameter_mm / 2;
+    best.specular = best.in_hole ? 0 : model.coupling_specular;
+    best.roughness = model.coupling_roughness;
+    if (model.coupling_bevel_deg > 0 && !best.in_hole && r > 0) {
+      const double hole = model.hole_diameter_mm / 2;
+      const double tilt = model.coupling_bevel_deg * CV_PI / 180 *
+                          (2 * (r - hole) / (throat - hole) - 1);
+      const cv::Vec3d radial(p[0] / r, p[1] / r, 0);
+      best.normal_in_drogue = FaceTowards(
+          cv::Vec3d(0, 0, -std::cos(tilt)) + std::sin(tilt) * radial, d);
+    }
+  } else {
+    best.specular = model.canopy_specular;
+    best.roughness = model.canopy_roughness;
+  }
   return best;
+}
+
+BoreHit IntersectBore(const DrogueModel& model, const cv::Vec3d& e, const cv::Vec3d& d,
+                      const cv::Vec3d& light) {
+  const double radius = model.hole_diameter_mm / 2;
+  const double bottom = model.depth_mm + model.bore_depth_mm;
+  BoreHit hit;
+  // Wall x^2 + y^2 = radius^2: the positive root from inside the circle.
+  const double a = d[0] * d[0] + d[1] * d[1];
+  const double b = e[0] * d[0] + e[1] * d[1];
+  const double c = e[0] * e[0] + e[1] * e[1] - radius * radius;
+  const double t_wall = a > 0 ? (-b + std::sqrt(std::max(0.0, b * b - a * c))) / a
+                              : std::numeric_limits<double>::infinity();
+  const double t_bottom = d[2] > 0 ? (bottom - e[2]) / d[2] : std::numeric_limits<double>::infinity();
+  if (t_bottom <= t_wall) {
+    hit.point_in_drogue_mm = e + t_bottom * d;
+    hit.normal_in_drogue = {0, 0, -1};
+  } else {
+    hit.point_in_drogue_mm = e + t_wall * d;
+    const cv::Vec3d& q = hit.point_in_drogue_mm;
+    hit.normal_in_drogue = cv::normalize(cv::Vec3d(-q[0], -q[1], 0));
+  }
+  const cv::Vec3d& q = hit.point_in_drogue_mm;
+  if (light[2] < 0 && hit.normal_in_drogue.dot(light) > 0) {
+    const double t_out = (model.depth_mm - q[2]) / light[2];
+    hit.lit = std::hypot(q[0] + t_out * light[0], q[1] + t_out * light[1]) <= radius;
+  }
+  return hit;
 }
 
 double DrogueAlbedo(const DrogueModel& model, DrogueSurface surface, const cv::Vec3d& p) {
@@ -212,7 +287,13 @@ double DrogueAlbedo(const DrogueModel& model, DrogueSurface surface, const cv::V
     case DrogueSurface::kFunnel: {
       const int band = std::min(static_cast<int>(p[2] / model.depth_mm * model.num_bands),
                                 model.num_bands - 1);
-      albedo = (band % 2 == 1 || OnStrut(model, p)) ? model.dark_albedo : model.light_albedo;
+      if (OnStrut(model, p)) {
+        albedo = model.dark_albedo;
+      } else if (model.panel_pattern_seed != 0) {
+        albedo = PanelAlbedo(model, p, band);
+      } else {
+        albedo = band % 2 == 1 ? model.dark_albedo : model.light_albedo;
+      }
       albedo += model.wall_texture_albedo * (2 * SurfaceTexture(model, p) - 1);
       break;
     }

@@ -48,9 +48,31 @@ struct DrogueModel {
   // drogue (scenario.h) has it, a funnel matchable across its whole width like the paper's.
   double wall_texture_albedo = 0;
 
+  // Appearance options (issue 12); each is off at its default, leaving the drogue above.
+  // Canopy panels: with a non-zero seed the funnel is num_struts panels between the struts
+  // (the ribs), each cut along the axis into num_bands stripes; a panel is either one paint
+  // or striped, each stripe's paint drawn from white, yellow, red and black
+  // (kCanopyPaintAlbedos, their gray levels) by a hash of (seed, panel, stripe). 0 = the
+  // concentric bands.
+  std::uint64_t panel_pattern_seed = 0;
+  // Specular reflection of the light (renderer.h): a Beckmann microfacet lobe of the given
+  // rms slope (roughness) on top of the Lambertian albedo; reflectance 0 = matte.
+  double coupling_specular = 0;       // metal coupling face (off the hole), [0,1]
+  double coupling_roughness = 0.05;   // its rms microfacet slope, (0, 1]
+  // The coupling face's shading normal tilts linearly with the radius from -bevel (towards
+  // the axis) at the hole's edge to +bevel at the throat: a rounded lip that catches glints
+  // from most sun directions (the geometry stays the flat face), degrees, [0, 60].
+  double coupling_bevel_deg = 0;
+  double canopy_specular = 0;         // glossy paint of the funnel and the rim annulus, [0,1]
+  double canopy_roughness = 0.25;     // its rms microfacet slope, (0, 1]
+  // A cylindrical bore of the hole's diameter behind the hole, bore_depth_mm deep to a flat
+  // bottom, that the light can reach through the hole (IntersectBore). 0 = the flat dark hole.
+  double bore_depth_mm = 0;           // mm, [0, 1000]
+  double bore_albedo = 0.5;           // albedo of the bore's wall and bottom, [0,1]
+
   // Throws InputError naming the field: non-positive sizes, throat >= rim, hole > throat,
   // negative counts, albedos outside [0,1], contrast outside [0,1), wall_texture_albedo
-  // outside [0, 0.5].
+  // outside [0, 0.5], the appearance options outside the ranges given (panels need struts).
   void Check() const;
 
   double RimRadiusMm() const { return rim_diameter_mm / 2; }
@@ -83,6 +105,9 @@ DroguePose FacingPose(cv::Vec3d rim_center_in_left_mm, double yaw_deg = 0, doubl
 std::vector<cv::Point3d> OutlinePointsInLeftMm(const DrogueModel& model, const DroguePose& pose,
                                                int points_per_circle = 360);
 
+// The gray albedos of the canopy paints: white, yellow, red, black (their luma).
+inline constexpr double kCanopyPaintAlbedos[4] = {0.85, 0.72, 0.30, 0.05};
+
 enum class DrogueSurface { kNone, kRimAnnulus, kFunnel, kCouplingFace };
 
 // The nearest intersection of a ray with the drogue, in the drogue frame.
@@ -92,6 +117,9 @@ struct DrogueHit {
   cv::Vec3d point_in_drogue_mm;      // hit point
   cv::Vec3d normal_in_drogue;        // unit surface normal, turned towards the ray origin
   double albedo = 0;                 // DrogueAlbedo at the hit point, [0,1]
+  double specular = 0;               // specular reflectance of the surface, [0,1]
+  double roughness = 1;              // its rms microfacet slope
+  bool in_hole = false;              // the hit is on the coupling face inside the hole
 };
 
 // Intersects the ray origin + t * direction (t > 0, direction a unit vector; both in the
@@ -99,6 +127,19 @@ struct DrogueHit {
 // the rim annulus, and returns the nearest hit.
 DrogueHit IntersectDrogue(const DrogueModel& model, const cv::Vec3d& origin_in_drogue_mm,
                           const cv::Vec3d& direction_in_drogue);
+
+// Where a ray that enters the bore (model.bore_depth_mm > 0) through the hole at
+// `entry_in_drogue_mm` (on the coupling face) along `direction_in_drogue` meets its wall or
+// bottom, and whether that point sees the light: the line from it towards
+// `light_in_drogue` (unit) leaves through the hole (the bore, being convex, shadows only
+// by its own opening; the renderer casts no other shadows).
+struct BoreHit {
+  cv::Vec3d point_in_drogue_mm;
+  cv::Vec3d normal_in_drogue;        // unit, into the bore's inside
+  bool lit = false;
+};
+BoreHit IntersectBore(const DrogueModel& model, const cv::Vec3d& entry_in_drogue_mm,
+                      const cv::Vec3d& direction_in_drogue, const cv::Vec3d& light_in_drogue);
 
 // Whether the drogue-frame point (on the funnel or the rim annulus) lies on a dark strut.
 bool OnStrut(const DrogueModel& model, const cv::Vec3d& point_in_drogue_mm);

@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
+#include <set>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -150,6 +153,85 @@ TEST(DrogueAlbedo, WallTextureVariesTheDarkBandsWithinItsAmplitude) {
   EXPECT_GE(low, model.dark_albedo - model.wall_texture_albedo - kTightMm);
   EXPECT_LE(high, model.dark_albedo + model.wall_texture_albedo + kTightMm);
   EXPECT_GT(high - low, 0.2 * model.wall_texture_albedo);  // it is textured, not plain
+}
+
+TEST(DrogueAlbedo, CanopyPanelsBetweenTheRibsCarryVaryingPaintStripes) {
+  DrogueModel model = PlainModel();
+  model.num_struts = 12;
+  model.num_bands = 5;
+  model.panel_pattern_seed = 7;
+  const double rim = model.RimRadiusMm(), k = (rim - model.ThroatRadiusMm()) / model.depth_mm;
+  const double spacing = 2 * CV_PI / model.num_struts;
+  std::set<double> paints;
+  int striped_panels = 0, uniform_panels = 0;
+  std::vector<std::vector<double>> panels;
+  for (int panel = 0; panel < model.num_struts; ++panel) {
+    const double a = spacing * (panel + 1);  // mid-panel: the ribs sit half a spacing off
+    std::vector<double> stripes;
+    for (int band = 0; band < model.num_bands; ++band) {
+      const double z = (band + 0.5) * model.depth_mm / model.num_bands;
+      const double r = rim - k * z;
+      const double albedo = DrogueAlbedo(model, DrogueSurface::kFunnel, {r * std::cos(a), r * std::sin(a), z});
+      EXPECT_NE(std::find(std::begin(kCanopyPaintAlbedos), std::end(kCanopyPaintAlbedos), albedo),
+                std::end(kCanopyPaintAlbedos)) << albedo;
+      paints.insert(albedo);
+      stripes.push_back(albedo);
+    }
+    const bool uniform = std::all_of(stripes.begin(), stripes.end(), [&](double v) { return v == stripes[0]; });
+    (uniform ? uniform_panels : striped_panels) += 1;
+    panels.push_back(stripes);
+  }
+  EXPECT_EQ(paints.size(), 4u);  // white, yellow, red and black all appear
+  EXPECT_GT(striped_panels, 0);
+  EXPECT_GT(uniform_panels, 0);
+  EXPECT_GT(std::set<std::vector<double>>(panels.begin(), panels.end()).size(), 6u);  // panels differ
+  // The ribs stay dark.
+  const double z = model.depth_mm / 2, r = rim - k * z;
+  EXPECT_DOUBLE_EQ(DrogueAlbedo(model, DrogueSurface::kFunnel,
+                                {r * std::cos(spacing / 2), r * std::sin(spacing / 2), z}),
+                   model.dark_albedo);
+  model.panel_pattern_seed = 8;
+  std::vector<std::vector<double>> other;
+  for (int panel = 0; panel < model.num_struts; ++panel) {
+    const double a = spacing * (panel + 1);
+    std::vector<double> stripes;
+    for (int band = 0; band < model.num_bands; ++band) {
+      const double zb = (band + 0.5) * model.depth_mm / model.num_bands, rb = rim - k * zb;
+      stripes.push_back(DrogueAlbedo(model, DrogueSurface::kFunnel, {rb * std::cos(a), rb * std::sin(a), zb}));
+    }
+    other.push_back(stripes);
+  }
+  EXPECT_NE(other, panels);  // another seed, another canopy
+}
+
+TEST(IntersectBore, RayDownTheAxisMeetsTheBottomLitBySunAlongTheAxisOnly) {
+  DrogueModel model = PlainModel();
+  model.bore_depth_mm = 40;
+  const cv::Vec3d entry(3, 0, model.depth_mm);
+  const BoreHit straight = IntersectBore(model, entry, {0, 0, 1}, {0, 0, -1});
+  EXPECT_NEAR(straight.point_in_drogue_mm[2], model.depth_mm + 40, 1e-9);
+  EXPECT_TRUE(straight.lit);
+  // A 45 deg light: the bottom point sees the face plane 40 mm over, outside the 15 mm hole.
+  EXPECT_FALSE(IntersectBore(model, entry, {0, 0, 1}, cv::normalize(cv::Vec3d(1, 0, -1))).lit);
+  // A steep ray hits the wall (radius 15 mm) with the inward normal.
+  const BoreHit wall = IntersectBore(model, entry, cv::normalize(cv::Vec3d(1, 0, 1)), {0, 0, -1});
+  EXPECT_NEAR(std::hypot(wall.point_in_drogue_mm[0], wall.point_in_drogue_mm[1]), 15, 1e-9);
+  EXPECT_NEAR(wall.normal_in_drogue[0], -1, 1e-12);
+  EXPECT_NEAR(wall.point_in_drogue_mm[2], model.depth_mm + 12, 1e-9);
+}
+
+TEST(DrogueModel, CheckRejectsAppearanceOptionsOutOfRange) {
+  for (const auto& set : std::vector<std::function<void(DrogueModel&)>>{
+           [](DrogueModel& m) { m.coupling_specular = 1.5; },
+           [](DrogueModel& m) { m.canopy_roughness = 0; },
+           [](DrogueModel& m) { m.coupling_bevel_deg = 70; },
+           [](DrogueModel& m) { m.bore_depth_mm = -1; },
+           [](DrogueModel& m) { m.bore_albedo = 2; },
+           [](DrogueModel& m) { m.panel_pattern_seed = 3; m.num_struts = 0; }}) {
+    DrogueModel model;
+    set(model);
+    EXPECT_THROW(model.Check(), InputError);
+  }
 }
 
 }  // namespace

@@ -349,3 +349,162 @@ TEST(RenderOptions, CheckRejectsBadValues) {
 
 }  // namespace
 }  // namespace drogue
+
+namespace drogue {
+namespace {
+
+// A flat, uniformly dark sky (no clouds, no sun disc): nothing of it competes with the drogue.
+Background DarkSky(double gray = 20) {
+  BackgroundOptions options;
+  options.type = "sky";
+  options.horizon_gray = options.zenith_gray = gray;
+  return MakeBackground(options);
+}
+
+TEST(RenderStereo, GlintOfAFlatMetalCouplingSitsWhereTheSunsMirrorDirectionMeetsTheCamera) {
+  const StereoRig rig = SmallPaperRig({640, 480});
+  DrogueModel model = UntexturedModel();
+  model.coupling_specular = 1;
+  model.coupling_roughness = 0.02;
+  const DroguePose pose = FacingPose({0, 0, 2000});  // the face: the plane z = 2120, normal -z
+  for (const cv::Vec3d& to_sun : {cv::Vec3d(0.01, 0.005, -1), cv::Vec3d(-0.008, 0.009, -1)}) {
+    Lighting lighting;
+    lighting.direction_to_light_in_left = to_sun;
+    // A flat mirror facing the camera reflects the sun into it from the direction
+    // (s_x, s_y, -s_z): the point 2120 / -s_z * (s_x, s_y, -s_z) of the face.
+    const cv::Point3d mirror_point(2120 * to_sun[0] / -to_sun[2], 2120 * to_sun[1] / -to_sun[2], 2120);
+    const cv::Point2d expected = ProjectToLeft(rig, {mirror_point})[0];
+    const StereoFrame frame = RenderStereo({}, rig, model, pose, DarkSky(), lighting);
+    cv::Point brightest;
+    double peak = 0;
+    cv::minMaxLoc(frame.left_radiance, nullptr, &peak, nullptr, &brightest);
+    EXPECT_LT(cv::norm(cv::Point2d(brightest) - expected), 1.5) << to_sun;
+    EXPECT_GT(peak, 1000);  // far above full scale: the sensor clips it
+  }
+  // The sun far from the mirror direction: no glint (the face's diffuse level only).
+  Lighting oblique;
+  oblique.direction_to_light_in_left = {0.5, 0, -1};
+  const StereoFrame frame = RenderStereo({}, rig, model, pose, DarkSky(), oblique);
+  double peak = 0;
+  cv::minMaxLoc(frame.left_radiance, nullptr, &peak);
+  EXPECT_LT(peak, 255);
+}
+
+TEST(RenderStereo, BevelledCouplingLipGlintsForASunFarOffTheAxis) {
+  const StereoRig rig = SmallPaperRig({640, 480});
+  DrogueModel model = UntexturedModel();
+  model.coupling_specular = 1;
+  model.coupling_roughness = 0.05;
+  model.coupling_bevel_deg = 30;
+  Lighting lighting;
+  lighting.direction_to_light_in_left = {std::tan(30 * CV_PI / 180), 0, -1};  // 30 deg off
+  const StereoFrame frame =
+      RenderStereo({}, rig, model, FacingPose({0, 0, 2000}), DarkSky(), lighting);
+  cv::Point brightest;
+  double peak = 0;
+  cv::minMaxLoc(frame.left_radiance, nullptr, &peak, nullptr, &brightest);
+  EXPECT_GT(peak, 1000);
+  // The lip's normal must tilt by half the 30 deg towards +x: tilt(r) = 30 (2 (r - 15) / 15
+  // - 1) = 15 deg at r = 26.25 mm, on the +x side of the axis.
+  const cv::Point2d expected = ProjectToLeft(rig, {cv::Point3d(26.25, 0, 2120)})[0];
+  EXPECT_LT(cv::norm(cv::Point2d(brightest) - expected), 2) << brightest;
+}
+
+// The mean radiance of the left image within `fraction` of the hole's radius of its center.
+double MeanInHole(const StereoFrame& frame, const StereoRig& rig, const DrogueModel& model,
+                  double fraction) {
+  const cv::Point2d c = frame.ground_truth->center_px;
+  const double radius = fraction * HoleRadiusPx(rig, model, frame.ground_truth->center_in_left_mm);
+  cv::Mat mask = cv::Mat::zeros(frame.left_radiance.size(), CV_8U);
+  cv::circle(mask, cv::Point(cvRound(c.x), cvRound(c.y)), cvRound(radius), 255, cv::FILLED);
+  return cv::mean(frame.left_radiance, mask)[0];
+}
+
+TEST(RenderStereo, SunDownTheBoreLightsItsBottomAndAnObliqueSunLeavesItDark) {
+  const StereoRig rig = SmallPaperRig({640, 480});
+  DrogueModel model = UntexturedModel();
+  model.bore_depth_mm = 50;
+  model.bore_albedo = 0.5;
+  const DroguePose pose = FacingPose({0, 0, 2000});
+  Lighting lighting;  // ambient 0.35, directional 0.75
+  const double ambient_only = 255 * model.hole_albedo * lighting.ambient;
+  const double lit = ambient_only + 255 * model.bore_albedo * lighting.directional;
+  auto mean_for = [&](const cv::Vec3d& to_sun) {
+    lighting.direction_to_light_in_left = to_sun;
+    return MeanInHole(RenderStereo({}, rig, model, pose, DarkSky(), lighting), rig, model, 0.5);
+  };
+  // Straight down the bore: the bottom, seen through the inner half of the hole, is lit.
+  EXPECT_NEAR(mean_for({0, 0, -1}), lit, 0.02 * lit);
+  // 45 deg: the light reaches only the far wall's top (tan 45 * 50 mm > the 30 mm hole).
+  EXPECT_NEAR(mean_for({1, 0, -1}), ambient_only, 0.5);
+  // 20 deg: the sunlit part of the bottom is the hole shifted by 50 tan 20 = 18.2 mm, which
+  // covers only the inner half's side away from the sun: partly lit.
+  const double partly = mean_for({std::tan(20 * CV_PI / 180), 0, -1});
+  EXPECT_GT(partly, ambient_only + 0.1 * (lit - ambient_only));
+  EXPECT_LT(partly, ambient_only + 0.7 * (lit - ambient_only));
+}
+
+TEST(RenderStereo, SkyShowsTheSunDiscInItsDirectionInBothCamerasAndTheGradientElsewhere) {
+  const StereoRig rig = SmallPaperRig({640, 480});
+  BackgroundOptions options;
+  options.type = "sky";
+  options.horizon_gray = 220;
+  options.zenith_gray = 160;
+  Lighting lighting;
+  lighting.direction_to_light_in_left = {0.1, -0.05, 1};  // ahead, a little up and right
+  lighting.sun_angular_diameter_deg = 2;
+  lighting.sun_gray = 3000;
+  const StereoFrame frame =
+      RenderStereo({}, rig, DrogueModel(), std::nullopt, MakeBackground(options), lighting);
+  const cv::Point2d sun_left = ProjectToLeft(rig, {cv::Point3d(100, -50, 1000)})[0];
+  const cv::Point2d sun_right = ProjectToRight(rig, {cv::Point3d(1e7 * 0.1, -1e7 * 0.05, 1e7)})[0];
+  EXPECT_FLOAT_EQ(frame.left_radiance.at<float>(cvRound(sun_left.y), cvRound(sun_left.x)), 3000);
+  EXPECT_FLOAT_EQ(frame.right_radiance.at<float>(cvRound(sun_right.y), cvRound(sun_right.x)), 3000);
+  // 2 deg away from the sun (twice its diameter): the sky.
+  const double two_deg_px = rig.K1(0, 0) * std::tan(2 * CV_PI / 180);
+  EXPECT_LT(frame.left_radiance.at<float>(cvRound(sun_left.y), cvRound(sun_left.x - two_deg_px)), 221);
+  // The center pixel looks at elevation 0: the horizon's gray level.
+  EXPECT_NEAR(frame.left_radiance.at<float>(240, 320), 220, 0.5);
+  // At the top row the elevation is atan(239.5 / f): the gradient's value there.
+  const double elevation_deg = std::atan(239.5 / rig.K1(1, 1)) * 180 / CV_PI;
+  EXPECT_NEAR(frame.left_radiance.at<float>(0, 320), 220 - 60 * elevation_deg / 30, 1.0);
+}
+
+TEST(RenderStereo, TankerUndersideLiesAtItsHeightAboveTheRigFromItsNearEdgeOn) {
+  const StereoRig rig = SmallPaperRig({640, 480});
+  BackgroundOptions options;
+  options.type = "sky";
+  options.tanker_height_mm = 3000;
+  options.tanker_near_mm = 15000;
+  RenderOptions render;
+  render.depth_maps = true;
+  const StereoFrame frame =
+      RenderStereo(render, rig, DrogueModel(), std::nullopt, MakeBackground(options));
+  // The near edge (y = -3000 at z = 15000) is the row cy - f * 3000 / 15000; below it (up
+  // to the far edge) the ray meets the plane at z = 3000 f / (cy - row).
+  const double edge_row = rig.K1(1, 2) - rig.K1(1, 1) * 3000 / 15000;
+  const int above = static_cast<int>(edge_row) - 3, below = static_cast<int>(edge_row) + 3;
+  const double expected = (rig.K1(1, 2) - below) / (rig.K1(1, 1) * 3000);
+  EXPECT_NEAR(frame.left_inverse_depth.at<float>(below, 320), expected, 0.01 * expected);
+  EXPECT_EQ(frame.left_inverse_depth.at<float>(above, 320), 0);  // the sky: at infinity
+  // Shaded by the ambient light only: far darker than the sky.
+  EXPECT_LT(frame.left_radiance.at<float>(below, 320), 0.6 * frame.left_radiance.at<float>(above, 320));
+}
+
+TEST(BackgroundOptions, CheckRejectsAnUnknownTypeAndSkyValuesOutOfRange) {
+  BackgroundOptions options;
+  options.type = "clouds";
+  EXPECT_THROW(options.Check(), InputError);
+  options = {};
+  options.cloud_cover = 1.5;
+  EXPECT_THROW(options.Check(), InputError);
+  options = {};
+  options.tanker_far_mm = options.tanker_near_mm;
+  EXPECT_THROW(options.Check(), InputError);
+  Lighting lighting;
+  lighting.sun_angular_diameter_deg = 20;
+  EXPECT_THROW(lighting.Check(), InputError);
+}
+
+}  // namespace
+}  // namespace drogue

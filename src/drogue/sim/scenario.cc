@@ -2,22 +2,44 @@
 
 #include <set>
 
+#include <opencv2/calib3d.hpp>
+
 #include "drogue/dataset/dataset.h"
 #include "drogue/util/error.h"
 #include "drogue/util/timer.h"
 
 namespace drogue {
 
+DroguePose PoseAtTime(const ScenarioFrame& frame, double t_s) {
+  DroguePose pose = frame.pose;
+  pose.rim_center_in_left_mm += t_s * frame.velocity_mm_per_s;
+  cv::Matx33d turn;
+  cv::Rodrigues(frame.angular_velocity_deg_per_s * (t_s * CV_PI / 180), turn);
+  pose.rotation_left_from_drogue = turn * pose.rotation_left_from_drogue;
+  return pose;
+}
+
 StereoFrame RenderScenarioFrame(const Scenario& scenario, int index) {
   CheckInput(index >= 0 && index < static_cast<int>(scenario.frames.size()),
              "scenario " + scenario.name + ": no frame " + std::to_string(index));
   const ScenarioFrame& f = scenario.frames[index];
+  std::vector<DroguePose> exposure_poses;
+  if (f.sensor.exposure_ms > 0 && f.drogue_visible) {
+    const int n = f.sensor.exposure_subframes;
+    for (int k = 0; k < n; ++k) {
+      exposure_poses.push_back(PoseAtTime(f, ((k + 0.5) / n - 0.5) * f.sensor.exposure_ms / 1000));
+    }
+  }
+  RenderOptions render = scenario.render;
+  render.depth_maps = f.sensor.enabled && f.sensor.focus_distance_mm > 0;
   StereoFrame frame = RenderStereo(
-      scenario.render, scenario.rig, scenario.model,
+      render, scenario.rig, scenario.model,
       f.drogue_visible ? std::optional<DroguePose>(f.pose) : std::nullopt,
-      MakeBackground(f.background), f.lighting, f.probe);
-  frame.left = ApplySensor(f.sensor, frame.left_radiance, Camera::kLeft, scenario.seed, index);
-  frame.right = ApplySensor(f.sensor, frame.right_radiance, Camera::kRight, scenario.seed, index);
+      MakeBackground(f.background), f.lighting, f.probe, exposure_poses);
+  frame.left = ApplySensor(f.sensor, frame.left_radiance, Camera::kLeft, scenario.seed, index,
+                           frame.left_inverse_depth, scenario.rig.K1(0, 0));
+  frame.right = ApplySensor(f.sensor, frame.right_radiance, Camera::kRight, scenario.seed, index,
+                            frame.right_inverse_depth, scenario.rig.K2(0, 0));
   if (frame.ground_truth) frame.ground_truth->frame = index;
   return frame;
 }

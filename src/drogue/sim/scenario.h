@@ -31,7 +31,15 @@ struct ScenarioFrame {
   Lighting lighting;
   BackgroundOptions background;
   ProbeOptions probe;                // the refueling probe (disabled: none)
+  // The drogue's motion at mid-exposure (motion blur, SensorOptions::exposure_ms): the rim
+  // center's velocity and the angular velocity about it, both in the left frame.
+  cv::Vec3d velocity_mm_per_s = {0, 0, 0};
+  cv::Vec3d angular_velocity_deg_per_s = {0, 0, 0};
 };
+
+// The frame's pose `t_s` seconds after mid-exposure: the rim center moved by velocity * t,
+// the drogue turned by angular_velocity * t (a rotation about the rim center).
+DroguePose PoseAtTime(const ScenarioFrame& frame, double t_s);
 
 struct Scenario {
   std::string name;
@@ -44,7 +52,10 @@ struct Scenario {
 };
 
 // Renders frame `index` of the scenario (background from the frame's options, sensor
-// applied with scenario.seed and frame = index); ground_truth->frame = index.
+// applied with scenario.seed and frame = index); ground_truth->frame = index. With an
+// exposure time (SensorOptions::exposure_ms) the drogue is rendered at the poses
+// PoseAtTime(frame, t) of the sub-frames, t evenly spread over the exposure around its
+// middle; the ground truth is the pose at mid-exposure (t = 0), the frame's pose.
 StereoFrame RenderScenarioFrame(const Scenario& scenario, int index);
 
 struct RenderSummary {

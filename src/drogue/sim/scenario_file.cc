@@ -129,6 +129,14 @@ void ReadModel(const FileReader& r, const cv::FileNode& n, DrogueModel* m) {
   r.Optional(n, "wall_texture_albedo", p, &m->wall_texture_albedo);
   r.Optional(n, "texture_cell_mm", p, &m->texture_cell_mm);
   r.Optional(n, "texture_seed", p, &m->texture_seed);
+  r.Optional(n, "panel_pattern_seed", p, &m->panel_pattern_seed);
+  r.Optional(n, "coupling_specular", p, &m->coupling_specular);
+  r.Optional(n, "coupling_roughness", p, &m->coupling_roughness);
+  r.Optional(n, "coupling_bevel_deg", p, &m->coupling_bevel_deg);
+  r.Optional(n, "canopy_specular", p, &m->canopy_specular);
+  r.Optional(n, "canopy_roughness", p, &m->canopy_roughness);
+  r.Optional(n, "bore_depth_mm", p, &m->bore_depth_mm);
+  r.Optional(n, "bore_albedo", p, &m->bore_albedo);
 }
 
 void ReadSensor(const FileReader& r, const cv::FileNode& n, SensorOptions* s) {
@@ -139,6 +147,12 @@ void ReadSensor(const FileReader& r, const cv::FileNode& n, SensorOptions* s) {
   r.Optional(n, "gain_right", p, &s->gain_right);
   r.Optional(n, "read_noise_gray", p, &s->read_noise_gray);
   r.Optional(n, "shot_noise_gray", p, &s->shot_noise_gray);
+  r.Optional(n, "exposure_ms", p, &s->exposure_ms);
+  r.Optional(n, "exposure_subframes", p, &s->exposure_subframes, Range{3, 15});
+  r.Optional(n, "focus_distance_mm", p, &s->focus_distance_mm);
+  r.Optional(n, "aperture_mm", p, &s->aperture_mm);
+  r.Optional(n, "vignetting", p, &s->vignetting);
+  r.Optional(n, "jpeg_quality", p, &s->jpeg_quality, Range{0, 100});
 }
 
 void ReadLighting(const FileReader& r, const cv::FileNode& n, Lighting* l) {
@@ -146,20 +160,35 @@ void ReadLighting(const FileReader& r, const cv::FileNode& n, Lighting* l) {
   r.OptionalVector<3>(n, "direction_to_light", p, &l->direction_to_light_in_left);
   r.Optional(n, "directional", p, &l->directional);
   r.Optional(n, "ambient", p, &l->ambient);
+  r.Optional(n, "sun_angular_diameter_deg", p, &l->sun_angular_diameter_deg);
+  r.Optional(n, "sun_gray", p, &l->sun_gray);
+  r.Optional(n, "sun_halo_gray", p, &l->sun_halo_gray);
+  r.Optional(n, "sun_halo_deg", p, &l->sun_halo_deg);
 }
 
 void ReadBackground(const FileReader& r, const cv::FileNode& n, BackgroundOptions* b) {
   const std::string p = "background.";
-  const cv::FileNode image = r.Child(n, "image", "background");
-  if (!image.empty() && !image.isNone()) {
-    if (!image.isString()) r.Fail(p + "image", "must be a string");
-    b->image = static_cast<std::string>(image);
+  for (const auto& [name, value] : {std::pair{"image", &b->image}, {"type", &b->type}}) {
+    const cv::FileNode node = r.Child(n, name, "background");
+    if (node.empty() || node.isNone()) continue;
+    if (!node.isString()) r.Fail(p + name, "must be a string");
+    *value = static_cast<std::string>(node);
   }
   r.Optional(n, "distance_mm", p, &b->distance_mm);
   r.Optional(n, "mm_per_texel", p, &b->mm_per_texel);
   r.OptionalVector<2>(n, "offset_mm", p, &b->offset_mm);
   r.Optional(n, "brightness", p, &b->brightness);
   r.Optional(n, "seed", p, &b->seed);
+  r.Optional(n, "horizon_gray", p, &b->horizon_gray);
+  r.Optional(n, "zenith_gray", p, &b->zenith_gray);
+  r.Optional(n, "cloud_cover", p, &b->cloud_cover);
+  r.Optional(n, "cloud_gray", p, &b->cloud_gray);
+  r.Optional(n, "cloud_cell_deg", p, &b->cloud_cell_deg);
+  r.Optional(n, "tanker_height_mm", p, &b->tanker_height_mm);
+  r.Optional(n, "tanker_near_mm", p, &b->tanker_near_mm);
+  r.Optional(n, "tanker_far_mm", p, &b->tanker_far_mm);
+  r.Optional(n, "tanker_half_width_mm", p, &b->tanker_half_width_mm);
+  r.Optional(n, "tanker_albedo", p, &b->tanker_albedo);
 }
 
 // The `probe` block: present = enabled; base_mm and tip_mm are required.
@@ -171,6 +200,14 @@ void ReadProbe(const FileReader& r, const cv::FileNode& n, ProbeOptions* probe) 
   probe->tip_in_left_mm = r.Vector<3>(r.Child(n, "tip_mm", "probe"), p + "tip_mm");
   r.Optional(n, "radius_mm", p, &probe->radius_mm);
   r.Optional(n, "albedo", p, &probe->albedo);
+}
+
+// The motion keys of a pose or of the sweep (ScenarioFrame's velocities).
+ScenarioFrame WithMotion(const FileReader& r, const cv::FileNode& n, const std::string& prefix,
+                         ScenarioFrame frame) {
+  r.OptionalVector<3>(n, "velocity_mm_s", prefix, &frame.velocity_mm_per_s);
+  r.OptionalVector<3>(n, "angular_velocity_deg_s", prefix, &frame.angular_velocity_deg_per_s);
+  return frame;
 }
 
 // Adds the frame unless the drogue would leave an image.
@@ -199,7 +236,7 @@ void ReadPoses(const FileReader& r, const cv::FileNode& poses, const ScenarioFra
     r.Optional(p, "pitch_deg", prefix, &pitch);
     r.Optional(p, "roll_deg", prefix, &roll);
     r.Optional(p, "visible", prefix, &visible);
-    AddFilePose(s, defaults,
+    AddFilePose(s, WithMotion(r, p, prefix, defaults),
                 FacingPose(r.Vector<3>(r.Child(p, "position_mm", Section(prefix)),
                                       prefix + "position_mm"),
                            yaw, pitch, roll),
@@ -218,9 +255,10 @@ void ReadSweep(const FileReader& r, const cv::FileNode& sweep, const ScenarioFra
   r.Optional(sweep, "yaw_deg", "sweep.", &yaw);
   r.Optional(sweep, "pitch_deg", "sweep.", &pitch);
   r.Optional(sweep, "roll_deg", "sweep.", &roll);
+  const ScenarioFrame moving = WithMotion(r, sweep, "sweep.", defaults);
   for (int i = 0; i < count; ++i) {
     const double f = count == 1 ? 0 : static_cast<double>(i) / (count - 1);
-    AddFilePose(s, defaults, FacingPose(start + f * (end - start), yaw, pitch, roll), true);
+    AddFilePose(s, moving, FacingPose(start + f * (end - start), yaw, pitch, roll), true);
   }
 }
 

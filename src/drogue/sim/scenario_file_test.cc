@@ -2,6 +2,9 @@
 
 #include <filesystem>
 #include <fstream>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -55,6 +58,87 @@ sweep: { start_mm: [-100, 0, 2000], end_mm: [100, 0, 2000], steps: 5, yaw_deg: 4
   EXPECT_DOUBLE_EQ(s.frames[0].lighting.ambient, 0.5);
   EXPECT_EQ(s.frames[0].background.image, "");
   EXPECT_DOUBLE_EQ(s.frames[0].background.offset_mm[1], 20);
+}
+
+TEST(LoadScenarioFile, ReadsTheAppearanceKeysAndRefusesTheirBadValuesNamingTheKey) {
+  const fs::path dir = TempDir("appearance");
+  const std::string head = R"(%YAML:1.0
+---
+model: { panel_pattern_seed: 5, num_struts: 12, coupling_specular: 0.8, coupling_roughness: 0.04,
+         coupling_bevel_deg: 30, canopy_specular: 0.1, canopy_roughness: 0.2,
+         bore_depth_mm: 40, bore_albedo: 0.45 }
+lighting: { sun_angular_diameter_deg: 0.53, sun_gray: 4000, sun_halo_gray: 60, sun_halo_deg: 4 }
+background: { type: sky, horizon_gray: 230, zenith_gray: 150, cloud_cover: 0.4, cloud_gray: 240,
+              cloud_cell_deg: 3, tanker_height_mm: 3000, tanker_near_mm: 9000,
+              tanker_far_mm: 30000, tanker_half_width_mm: 2000, tanker_albedo: 0.4 }
+)";
+  const fs::path file = WriteFile(dir / "appearance.yaml", head + R"(sensor: { exposure_ms: 6, exposure_subframes: 5, focus_distance_mm: 2500, aperture_mm: 4,
+          vignetting: 0.3, jpeg_quality: 40 }
+poses:
+  - { position_mm: [-117, 0, 2000], velocity_mm_s: [800, -100, 0], angular_velocity_deg_s: [0, 0, 30] }
+)");
+  const Scenario s = LoadScenarioFile(file.string());
+  EXPECT_EQ(s.model.panel_pattern_seed, 5u);
+  EXPECT_DOUBLE_EQ(s.model.coupling_specular, 0.8);
+  EXPECT_DOUBLE_EQ(s.model.coupling_roughness, 0.04);
+  EXPECT_DOUBLE_EQ(s.model.coupling_bevel_deg, 30);
+  EXPECT_DOUBLE_EQ(s.model.canopy_specular, 0.1);
+  EXPECT_DOUBLE_EQ(s.model.canopy_roughness, 0.2);
+  EXPECT_DOUBLE_EQ(s.model.bore_depth_mm, 40);
+  EXPECT_DOUBLE_EQ(s.model.bore_albedo, 0.45);
+  ASSERT_EQ(s.frames.size(), 1u);
+  const ScenarioFrame& f = s.frames[0];
+  EXPECT_DOUBLE_EQ(f.lighting.sun_angular_diameter_deg, 0.53);
+  EXPECT_DOUBLE_EQ(f.lighting.sun_gray, 4000);
+  EXPECT_DOUBLE_EQ(f.lighting.sun_halo_gray, 60);
+  EXPECT_DOUBLE_EQ(f.lighting.sun_halo_deg, 4);
+  EXPECT_EQ(f.background.type, "sky");
+  EXPECT_DOUBLE_EQ(f.background.horizon_gray, 230);
+  EXPECT_DOUBLE_EQ(f.background.zenith_gray, 150);
+  EXPECT_DOUBLE_EQ(f.background.cloud_cover, 0.4);
+  EXPECT_DOUBLE_EQ(f.background.cloud_gray, 240);
+  EXPECT_DOUBLE_EQ(f.background.cloud_cell_deg, 3);
+  EXPECT_DOUBLE_EQ(f.background.tanker_height_mm, 3000);
+  EXPECT_DOUBLE_EQ(f.background.tanker_near_mm, 9000);
+  EXPECT_DOUBLE_EQ(f.background.tanker_far_mm, 30000);
+  EXPECT_DOUBLE_EQ(f.background.tanker_half_width_mm, 2000);
+  EXPECT_DOUBLE_EQ(f.background.tanker_albedo, 0.4);
+  EXPECT_DOUBLE_EQ(f.sensor.exposure_ms, 6);
+  EXPECT_EQ(f.sensor.exposure_subframes, 5);
+  EXPECT_DOUBLE_EQ(f.sensor.focus_distance_mm, 2500);
+  EXPECT_DOUBLE_EQ(f.sensor.aperture_mm, 4);
+  EXPECT_DOUBLE_EQ(f.sensor.vignetting, 0.3);
+  EXPECT_EQ(f.sensor.jpeg_quality, 40);
+  EXPECT_EQ(f.velocity_mm_per_s, cv::Vec3d(800, -100, 0));
+  EXPECT_EQ(f.angular_velocity_deg_per_s, cv::Vec3d(0, 0, 30));
+
+  for (const auto& [text, key] : std::vector<std::pair<std::string, std::string>>{
+           {"sensor: { jpeg_quality: 101 }", "sensor.jpeg_quality"},
+           {"sensor: { jpeg_quality: 40.5 }", "sensor.jpeg_quality"},
+           {"sensor: { exposure_subframes: 17 }", "sensor.exposure_subframes"},
+           {"sensor: { exposure_subframes: 4 }", "exposure_subframes"},
+           {"sensor: { vignetting: 1 }", "vignetting"},
+           {"sensor: { exposure_ms: -2 }", "exposure_ms"},
+           {"model: { bore_depth_mm: 2000 }", "bore_depth_mm"},
+           {"model: { coupling_specular: \"shiny\" }", "model.coupling_specular"},
+           {"lighting: { sun_angular_diameter_deg: 45 }", "sun_angular_diameter_deg"},
+           {"background: { type: clouds }", "type"},
+           {"background: { type: 3 }", "background.type"},
+           {"background: { cloud_cover: 2 }", "cloud_cover"}}) {
+    const fs::path bad = WriteFile(dir / "bad.yaml", "%YAML:1.0\n---\n" + text +
+                                                     "\nposes:\n  - { position_mm: [-117, 0, 2000] }\n");
+    try {
+      LoadScenarioFile(bad.string());
+      ADD_FAILURE() << text << ": expected InputError";
+    } catch (const InputError& e) {
+      const std::string message = e.what();
+      EXPECT_NE(message.find(bad.string()), std::string::npos) << message;
+      EXPECT_NE(message.find(key), std::string::npos) << text << ": " << message;
+    }
+  }
+  const fs::path bad_velocity = WriteFile(dir / "velocity.yaml", "%YAML:1.0\n---\nposes:\n"
+      "  - { position_mm: [-117, 0, 2000], velocity_mm_s: [1, 2] }\n");
+  EXPECT_THROW(LoadScenarioFile(bad_velocity.string()), InputError);
 }
 
 TEST(LoadScenarioFile, ReadsPosesAndSkipsThoseOutsideTheImages) {

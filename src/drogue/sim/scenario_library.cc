@@ -5,6 +5,8 @@
 #include <map>
 #include <random>
 
+#include <opencv2/calib3d.hpp>
+
 #include "drogue/sim/scenario_file.h"
 #include "drogue/util/error.h"
 
@@ -159,6 +161,93 @@ void MakeHard(Builder& b, std::mt19937_64& rng) {
   }
 }
 
+double LogUniform(std::mt19937_64& rng, double low, double high) {
+  return std::exp(Uniform(rng, std::log(low), std::log(high)));
+}
+
+// A unit direction at `angle_deg` from `axis` (+-z), at a random azimuth.
+cv::Vec3d DirectionNear(std::mt19937_64& rng, double axis_z, double min_deg, double max_deg) {
+  const double angle = Uniform(rng, min_deg, max_deg) * CV_PI / 180;
+  const double azimuth = Uniform(rng, 0, 2 * CV_PI);
+  return {std::sin(angle) * std::cos(azimuth), std::sin(angle) * std::sin(azimuth),
+          axis_z * std::cos(angle)};
+}
+
+// A random attitude and place near the paper's working range.
+ScenarioFrame& AddRandomPose(Builder& b, std::mt19937_64& rng) {
+  const double distance = Uniform(rng, 1700, 3000);
+  const double dx = Uniform(rng, -300, 300), dy = Uniform(rng, -250, 250);
+  const double yaw = Uniform(rng, -10, 10), pitch = Uniform(rng, -10, 10);
+  return b.Add(dx, dy, distance, yaw, pitch, Uniform(rng, 0, 360));
+}
+
+// glare: the sun behind the rig, 5-40 deg off its axis (glints on the coupling's lip and the
+// canopy, the bore partly lit), bright sky.
+void MakeGlare(Builder& b, std::mt19937_64& rng) {
+  RandomizeDrogueAppearance(rng, &b.model());
+  for (int i = 0; i < 40; ++i) {
+    ScenarioFrame& f = AddRandomPose(b, rng);
+    f.background = RandomSky(rng, false);
+    f.lighting = RandomSun(rng, false);
+  }
+}
+
+// backlit: the sun ahead, 3-22 deg off the rig axis (often in view), a bright sky with a halo.
+void MakeBacklit(Builder& b, std::mt19937_64& rng) {
+  RandomizeDrogueAppearance(rng, &b.model());
+  for (int i = 0; i < 40; ++i) {
+    ScenarioFrame& f = AddRandomPose(b, rng);
+    f.background = RandomSky(rng, false);
+    f.background.horizon_gray = Uniform(rng, 230, 250);
+    f.lighting = RandomSun(rng, true);
+  }
+}
+
+// motion-blur: 40 frames on a figure eight at 1900..2100 mm, up to ~0.9 m/s and 20-60 deg/s of
+// roll, exposure 4-10 ms.
+void MakeMotionBlur(Builder& b, std::mt19937_64& rng) {
+  constexpr int kFrames = 40;
+  constexpr double kPeriodS = 2.0;  // of the figure eight
+  const double roll_rate = Uniform(rng, 20, 60);
+  auto offset = [](double t) {
+    const double w = 2 * CV_PI / kPeriodS;
+    return cv::Vec3d(230 * std::sin(w * t), 80 * std::sin(2 * w * t), 2000 + 100 * std::sin(w * t / 2));
+  };
+  for (int i = 0; i < kFrames; ++i) {
+    const double t = kPeriodS * i / kFrames;
+    const cv::Vec3d o = offset(t);
+    ScenarioFrame& f = b.Add(o[0], o[1], o[2], 0, 0, roll_rate * t);
+    constexpr double kStepS = 1e-4;
+    f.velocity_mm_per_s = (offset(t + kStepS) - offset(t - kStepS)) / (2 * kStepS);
+    f.angular_velocity_deg_per_s = cv::Matx33d(f.pose.rotation_left_from_drogue) * cv::Vec3d(0, 0, roll_rate);
+    f.sensor.exposure_ms = Uniform(rng, 4, 10);
+  }
+}
+
+// exposure: left gain 0.5..2 and the right's 0.5..2 times it (clipped to 0.25..4),
+// vignetting up to 0.4: saturated white paint on the bright frames.
+void MakeExposure(Builder& b, std::mt19937_64& rng) {
+  for (int i = 0; i < 40; ++i) {
+    ScenarioFrame& f = AddRandomPose(b, rng);
+    f.sensor.gain_left = LogUniform(rng, 0.5, 2);
+    f.sensor.gain_right = f.sensor.gain_left * LogUniform(rng, 0.5, 2);
+    f.sensor.vignetting = Uniform(rng, 0, 0.4);
+  }
+}
+
+// compressed: JPEG of quality 15..60 on both images.
+void MakeCompressed(Builder& b, std::mt19937_64& rng) {
+  for (int i = 0; i < 40; ++i) {
+    AddRandomPose(b, rng).sensor.jpeg_quality = static_cast<int>(Uniform(rng, 15, 61));
+  }
+}
+
+// realistic: one randomized drogue, 60 frames of random poses, each with a random appearance.
+void MakeRealistic(Builder& b, std::mt19937_64& rng) {
+  RandomizeDrogueAppearance(rng, &b.model());
+  for (int i = 0; i < 60; ++i) RandomizeAppearance(rng, &AddRandomPose(b, rng));
+}
+
 const std::map<std::string, std::function<void(Builder&, std::mt19937_64&)>>& NamedBuilders() {
   static const std::map<std::string, std::function<void(Builder&, std::mt19937_64&)>> builders = {
       {"smoke",
@@ -233,11 +322,82 @@ const std::map<std::string, std::function<void(Builder&, std::mt19937_64&)>>& Na
          }
        }},
       {"occlusion", [](Builder& b, std::mt19937_64&) { MakeOcclusion(b); }},
+      {"glare", MakeGlare},
+      {"backlit", MakeBacklit},
+      {"motion-blur", MakeMotionBlur},
+      {"exposure", MakeExposure},
+      {"compressed", MakeCompressed},
+      {"realistic", MakeRealistic},
   };
   return builders;
 }
 
 }  // namespace
+
+void RandomizeDrogueAppearance(std::mt19937_64& rng, DrogueModel* model) {
+  model->panel_pattern_seed = rng() | 1;
+  model->num_struts = std::uniform_int_distribution<int>(8, 16)(rng);
+  model->num_bands = std::uniform_int_distribution<int>(3, 6)(rng);
+  model->coupling_specular = Uniform(rng, 0.6, 0.9);
+  model->coupling_roughness = Uniform(rng, 0.03, 0.08);
+  model->coupling_bevel_deg = Uniform(rng, 25, 40);
+  model->canopy_specular = Uniform(rng, 0.05, 0.2);
+  model->canopy_roughness = Uniform(rng, 0.15, 0.35);
+  model->bore_depth_mm = Uniform(rng, 30, 60);
+  model->bore_albedo = Uniform(rng, 0.3, 0.6);
+}
+
+BackgroundOptions RandomSky(std::mt19937_64& rng, bool tanker) {
+  BackgroundOptions sky;
+  sky.type = "sky";
+  sky.seed = rng() >> 33;
+  sky.horizon_gray = Uniform(rng, 200, 240);
+  sky.zenith_gray = Uniform(rng, 140, 190);
+  sky.cloud_cover = Uniform(rng, 0, 0.6);
+  sky.cloud_cell_deg = Uniform(rng, 2, 6);
+  if (tanker) {
+    sky.tanker_height_mm = Uniform(rng, 2500, 4000);
+    sky.tanker_near_mm = Uniform(rng, 6000, 9000);
+    sky.tanker_albedo = Uniform(rng, 0.3, 0.5);
+  }
+  return sky;
+}
+
+Lighting RandomSun(std::mt19937_64& rng, bool ahead) {
+  Lighting sun;
+  sun.direction_to_light_in_left = ahead ? DirectionNear(rng, 1, 3, 22) : DirectionNear(rng, -1, 5, 40);
+  sun.directional = Uniform(rng, 0.8, 1.2);
+  sun.ambient = Uniform(rng, 0.25, 0.5);
+  sun.sun_angular_diameter_deg = 0.53;
+  sun.sun_halo_gray = ahead ? Uniform(rng, 40, 120) : 0;
+  return sun;
+}
+
+void RandomizeAppearance(std::mt19937_64& rng, ScenarioFrame* frame) {
+  const bool ahead = Uniform(rng, 0, 1) < 0.4;
+  frame->lighting = RandomSun(rng, ahead);
+  if (Uniform(rng, 0, 1) < 0.75) {
+    frame->background = RandomSky(rng, Uniform(rng, 0, 1) < 0.35);
+  } else {
+    frame->background = RandomBackground(rng);
+  }
+  SensorOptions& sensor = frame->sensor;
+  sensor.blur_sigma_px = Uniform(rng, 0.4, 1.0);
+  sensor.read_noise_gray = Uniform(rng, 1, 3);
+  sensor.gain_left = LogUniform(rng, 0.6, 1.6);
+  sensor.gain_right = sensor.gain_left * LogUniform(rng, 0.5, 2);
+  sensor.vignetting = Uniform(rng, 0, 0.4);
+  if (Uniform(rng, 0, 1) < 0.5) {
+    sensor.exposure_ms = Uniform(rng, 2, 8);
+    frame->velocity_mm_per_s = DirectionNear(rng, 1, 60, 90) * Uniform(rng, 100, 1000);
+    frame->angular_velocity_deg_per_s = AxisInLeft(frame->pose) * Uniform(rng, -40, 40);
+  }
+  if (Uniform(rng, 0, 1) < 0.4) {
+    sensor.focus_distance_mm = Uniform(rng, 1500, 4000);
+    sensor.aperture_mm = Uniform(rng, 2, 6);
+  }
+  sensor.jpeg_quality = Uniform(rng, 0, 1) < 0.3 ? 0 : static_cast<int>(Uniform(rng, 20, 91));
+}
 
 std::vector<std::string> NamedScenarioNames() {
   std::vector<std::string> names;

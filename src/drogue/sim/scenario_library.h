@@ -50,10 +50,30 @@
 //   left camera it is clear of the drogue in frame 0 and covers the whole coupling hole in
 //   the last: heavy occlusion, where an honest estimator says "lost". The ground truth is
 //   unchanged.
+// Appearance scenarios (issue 12: renderer.h, sensor.h and drogue_model.h's appearance
+// options; the ground truth is exact in all of them, with motion blur the pose at
+// mid-exposure). Their poses: random places at 1700..3000 mm, offsets X +-300, Y +-250 mm,
+// yaw and pitch +-10 deg, any roll (motion-blur: its own path).
+// - glare: 40 frames, the randomized drogue (RandomizeDrogueAppearance: canopy panels
+//   between 8-16 ribs, a glossy canopy, a metal coupling with a rounded lip, a 30-60 mm
+//   bore) under the sun behind the rig, 5-40 deg off its axis (RandomSun): glints on the
+//   coupling and the canopy, the bore partly lit; sky backgrounds (RandomSky).
+// - backlit: 40 frames, the randomized drogue with the sun ahead, 3-22 deg off the axis (in
+//   view or near it, with a halo), a bright sky: a dark drogue against the glare.
+// - motion-blur: 40 frames on a figure eight (X +-230 mm, Y +-80 mm, 1900..2100 mm) at up
+//   to ~0.9 m/s with 20-60 deg/s of roll, exposure 4-10 ms (up to ~9 mm of travel).
+// - exposure: 40 frames, left gain 0.5..2, the right's 0.5..2 times it, vignetting up to
+//   0.4 (the white paint saturates on the bright frames).
+// - compressed: 40 frames, JPEG of quality 15..60.
+// - realistic: 60 frames, the randomized drogue and each frame a random appearance
+//   (RandomizeAppearance): the sun behind (60%) or ahead (40%), a sky (75%, a third of them
+//   with the tanker's underside) or a photo, gains, vignetting, motion blur (half the frames),
+//   defocus (40%), JPEG (70%).
 #pragma once
 
 #include <cstdint>
 #include <optional>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -69,6 +89,15 @@ inline constexpr double kPaperLikeWallTextureAlbedo = 0.12;  // albedo units
 Scenario MakeNamedScenario(const std::string& name, std::uint64_t seed = 1,
                            const StereoRig& rig = PaperRig());
 std::vector<std::string> NamedScenarioNames();
+
+// Appearance randomization (the scenarios above; for training with one seed): the drogue's
+// materials, canopy panels and bore (the ranges of glare); a sky of random brightness and
+// clouds (and the tanker's underside if `tanker`); the sun behind the rig or `ahead`; and
+// everything of one frame (its light, background, sensor and motion).
+void RandomizeDrogueAppearance(std::mt19937_64& rng, DrogueModel* model);
+BackgroundOptions RandomSky(std::mt19937_64& rng, bool tanker);
+Lighting RandomSun(std::mt19937_64& rng, bool ahead);
+void RandomizeAppearance(std::mt19937_64& rng, ScenarioFrame* frame);
 
 // The scenario of a render: the scenario file `file` (sim/scenario_file.h) when not empty,
 // else the named scenario `name`. `seed` and `rig`, when given, replace the file's own (its

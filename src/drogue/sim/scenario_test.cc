@@ -43,7 +43,9 @@ TEST(MakeNamedScenario, EveryNamedScenarioButEnterLeaveKeepsTheDrogueInsideBothI
       {"paper-like", 100},
       {"offsets", 9},  {"hard", 40},     {"sequence", 30},         {"negatives", 20},
       {"enter-leave", 74}, {"fast", 40}, {"scale", 40},            {"attitude", 40},
-      {"occlusion", 30}, {"paper-like", 100}};
+      {"occlusion", 30}, {"paper-like", 100},
+      {"glare", 40}, {"backlit", 40}, {"motion-blur", 40}, {"exposure", 40},
+      {"compressed", 40}, {"realistic", 60}};
   ASSERT_EQ(NamedScenarioNames().size(), sizes.size());
   for (const std::string& name : NamedScenarioNames()) {
     const Scenario s = MakeNamedScenario(name, 3);
@@ -283,6 +285,31 @@ TEST(MakeNamedScenario, UnknownNameThrowsListingTheKnownNames) {
   }
 }
 
+// FNV-1a of an image's bytes.
+std::uint64_t Fnv1a(const cv::Mat& image) {
+  std::uint64_t h = 0xcbf29ce484222325ULL;
+  for (int v = 0; v < image.rows; ++v) {
+    const unsigned char* row = image.ptr<unsigned char>(v);
+    for (std::size_t i = 0; i < image.cols * image.elemSize(); ++i) h = (h ^ row[i]) * 0x100000001b3ULL;
+  }
+  return h;
+}
+
+// The hashes were taken from the renderer before the appearance options (materials, sun,
+// sky, bore, motion blur, defocus, vignetting, JPEG) existed: with all of them at their
+// defaults (off) the images must not change by one byte.
+TEST(RenderScenarioFrame, DefaultAppearanceGivesTheImagesOfTheRendererBeforeTheOptions) {
+  Scenario s = MakeNamedScenario("smoke", 1, SmallPaperRig({320, 240}));
+  const std::uint64_t expected[2][2] = {{0xf233524e18176d45ULL, 0xdc189a2c9ba64476ULL},
+                                        {0xf09dd69c865ad70dULL, 0x8a7e115d8f96ae11ULL}};
+  for (int i = 0; i < 2; ++i) {
+    s.frames[i].background.image = "";  // the seeded procedural texture: no file dependence
+    const StereoFrame frame = RenderScenarioFrame(s, i);
+    EXPECT_EQ(Fnv1a(frame.left), expected[i][0]) << i;
+    EXPECT_EQ(Fnv1a(frame.right), expected[i][1]) << i;
+  }
+}
+
 TEST(RenderScenarioFrame, SameSeedGivesIdenticalBytesAndOtherSeedsChangeTheNoise) {
   const Scenario a = MakeNamedScenario("smoke", 5, SmallPaperRig({320, 240}));
   const StereoFrame first = RenderScenarioFrame(a, 1);
@@ -324,6 +351,102 @@ TEST(RenderScenarioFrame, GroundTruthSurvivesTheDatasetFiles) {
   const Dataset dataset = Dataset::Open(dir.string());
   EXPECT_EQ(dataset.num_frames(), 2);
   EXPECT_TRUE(dataset.Load(1).error.empty());
+}
+
+}  // namespace
+}  // namespace drogue
+
+namespace drogue {
+namespace {
+
+// A drogue with a wide plain rim annulus in front of a flat dark sky, `exposure_ms` long,
+// moving along +x at `speed_mm_per_s`.
+Scenario MovingEdgeScenario(double exposure_ms, double speed_mm_per_s) {
+  Scenario s;
+  s.rig = SmallPaperRig({640, 480});
+  s.model.texture_contrast = 0;
+  s.model.num_struts = 0;
+  s.model.rim_annulus_width_mm = 60;
+  ScenarioFrame f;
+  f.pose = FacingPose({0, 0, 2000});
+  f.background.type = "sky";
+  f.background.horizon_gray = f.background.zenith_gray = 30;
+  f.sensor.exposure_ms = exposure_ms;
+  f.velocity_mm_per_s = {speed_mm_per_s, 0, 0};
+  s.frames = {f};
+  return s;
+}
+
+// The width of the ramp from `low` to `high` on row `v` of `image` between columns u0 and
+// u1: 6 * sum p (1 - p) for p the normalized profile (exactly the length of a linear ramp).
+double RampWidthPx(const cv::Mat& image, int v, int u0, int u1, double low, double high) {
+  double sum = 0;
+  for (int u = u0; u <= u1; ++u) {
+    const double p = std::clamp((image.at<float>(v, u) - low) / (high - low), 0.0, 1.0);
+    sum += p * (1 - p);
+  }
+  return 6 * sum;
+}
+
+TEST(RenderScenarioFrame, MotionBlurOfAMovingEdgeIsVelocityTimesExposureWideAndTheTruthIsMidExposure) {
+  const Scenario still = MovingEdgeScenario(0, 0);
+  const Scenario moving = MovingEdgeScenario(10, 2000);  // 20 mm during the exposure
+  const StereoFrame a = RenderScenarioFrame(still, 0);
+  const StereoFrame b = RenderScenarioFrame(moving, 0);
+  ASSERT_TRUE(a.ground_truth && b.ground_truth);
+  EXPECT_EQ(a.ground_truth->center_px, b.ground_truth->center_px);
+  EXPECT_EQ(cv::Vec3d(a.ground_truth->center_in_left_mm), cv::Vec3d(b.ground_truth->center_in_left_mm));
+  const double f = still.rig.K1(0, 0);
+  const double expected_px = f * 20 / 2000;  // the rim plane's motion in the image
+  const int v = cvRound(a.ground_truth->center_px.y);
+  const double edge_u = a.ground_truth->center_px.x - f * still.model.OuterRadiusMm() / 2000;
+  const int u0 = static_cast<int>(edge_u - expected_px - 4), u1 = static_cast<int>(edge_u + expected_px + 4);
+  const double low = 30, high = a.left_radiance.at<float>(v, u1 + 3);
+  const double sharp = RampWidthPx(a.left_radiance, v, u0, u1, low, high);
+  const double blurred = RampWidthPx(b.left_radiance, v, u0, u1, low, high);
+  std::printf("edge ramp: still %.2f px, moving %.2f px (expected %.2f)\n", sharp, blurred, expected_px);
+  EXPECT_LT(sharp, 1.0);
+  EXPECT_NEAR(blurred, expected_px, 0.08 * expected_px + 0.5);
+}
+
+TEST(MakeNamedScenario, AppearanceScenariosAreSeededAndKeepTheirTruthExact) {
+  const StereoRig rig = SmallPaperRig({320, 240});
+  for (const std::string name : {"glare", "backlit", "motion-blur", "exposure", "compressed", "realistic"}) {
+    const Scenario a = MakeNamedScenario(name, 4, rig);
+    const Scenario b = MakeNamedScenario(name, 4, rig);
+    const int i = name == "realistic" ? 7 : 3;
+    const StereoFrame fa = RenderScenarioFrame(a, i);
+    EXPECT_EQ(cv::norm(fa.left, RenderScenarioFrame(b, i).left, cv::NORM_INF), 0) << name;
+    ASSERT_TRUE(fa.ground_truth) << name;
+    const cv::Point3d center = CouplingCenterInLeftMm(a.model, a.frames[i].pose);
+    EXPECT_EQ(fa.ground_truth->center_px, ProjectToLeft(rig, {center})[0]) << name;
+  }
+  // The realistic mix draws every effect somewhere in its 60 frames.
+  const Scenario r = MakeNamedScenario("realistic", 1);
+  int sky = 0, ahead = 0, blur = 0, defocus = 0, jpeg = 0, tanker = 0;
+  for (const ScenarioFrame& f : r.frames) {
+    sky += f.background.type == "sky";
+    tanker += f.background.tanker_height_mm > 0;
+    ahead += f.lighting.direction_to_light_in_left[2] > 0;
+    blur += f.sensor.exposure_ms > 0;
+    defocus += f.sensor.focus_distance_mm > 0;
+    jpeg += f.sensor.jpeg_quality > 0;
+  }
+  for (const int count : {sky, ahead, blur, defocus, jpeg, tanker}) EXPECT_GT(count, 3);
+  EXPECT_GE(r.model.num_struts, 8);
+  EXPECT_LE(r.model.num_struts, 16);
+  EXPECT_NE(r.model.panel_pattern_seed, 0u);
+}
+
+TEST(MakeNamedScenario, ExposureScenarioGainsDifferByAtMost2x) {
+  double largest = 1;
+  for (const ScenarioFrame& f : MakeNamedScenario("exposure", 2).frames) {
+    const double ratio = std::max(f.sensor.gain_right / f.sensor.gain_left,
+                                  f.sensor.gain_left / f.sensor.gain_right);
+    EXPECT_LE(ratio, 2 + 1e-12);
+    largest = std::max(largest, ratio);
+  }
+  EXPECT_GT(largest, 1.6);
 }
 
 }  // namespace
