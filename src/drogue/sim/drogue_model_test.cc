@@ -155,53 +155,52 @@ TEST(DrogueAlbedo, WallTextureVariesTheDarkBandsWithinItsAmplitude) {
   EXPECT_GT(high - low, 0.2 * model.wall_texture_albedo);  // it is textured, not plain
 }
 
-TEST(DrogueAlbedo, CanopyPanelsBetweenTheRibsCarryVaryingPaintStripes) {
-  DrogueModel model = PlainModel();
-  model.num_struts = 12;
-  model.num_bands = 5;
-  model.panel_pattern_seed = 7;
+// The albedo of every stripe (mid-band) of every panel (mid-panel) of the funnel.
+std::vector<std::vector<double>> PanelStripes(const DrogueModel& model) {
   const double rim = model.RimRadiusMm(), k = (rim - model.ThroatRadiusMm()) / model.depth_mm;
   const double spacing = 2 * CV_PI / model.num_struts;
-  std::set<double> paints;
-  int striped_panels = 0, uniform_panels = 0;
   std::vector<std::vector<double>> panels;
   for (int panel = 0; panel < model.num_struts; ++panel) {
     const double a = spacing * (panel + 1);  // mid-panel: the ribs sit half a spacing off
     std::vector<double> stripes;
     for (int band = 0; band < model.num_bands; ++band) {
-      const double z = (band + 0.5) * model.depth_mm / model.num_bands;
-      const double r = rim - k * z;
-      const double albedo = DrogueAlbedo(model, DrogueSurface::kFunnel, {r * std::cos(a), r * std::sin(a), z});
+      const double z = (band + 0.5) * model.depth_mm / model.num_bands, r = rim - k * z;
+      stripes.push_back(DrogueAlbedo(model, DrogueSurface::kFunnel, {r * std::cos(a), r * std::sin(a), z}));
+    }
+    panels.push_back(stripes);
+  }
+  return panels;
+}
+
+TEST(DrogueAlbedo, CanopyPanelsBetweenTheRibsCarryVaryingPaintStripes) {
+  DrogueModel model = PlainModel();
+  model.num_struts = 12;
+  model.num_bands = 5;
+  model.panel_pattern_seed = 7;
+  const std::vector<std::vector<double>> panels = PanelStripes(model);
+  std::set<double> paints;
+  int striped_panels = 0, uniform_panels = 0;
+  for (const std::vector<double>& stripes : panels) {
+    for (const double albedo : stripes) {
       EXPECT_NE(std::find(std::begin(kCanopyPaintAlbedos), std::end(kCanopyPaintAlbedos), albedo),
                 std::end(kCanopyPaintAlbedos)) << albedo;
       paints.insert(albedo);
-      stripes.push_back(albedo);
     }
     const bool uniform = std::all_of(stripes.begin(), stripes.end(), [&](double v) { return v == stripes[0]; });
     (uniform ? uniform_panels : striped_panels) += 1;
-    panels.push_back(stripes);
   }
   EXPECT_EQ(paints.size(), 4u);  // white, yellow, red and black all appear
   EXPECT_GT(striped_panels, 0);
   EXPECT_GT(uniform_panels, 0);
   EXPECT_GT(std::set<std::vector<double>>(panels.begin(), panels.end()).size(), 6u);  // panels differ
   // The ribs stay dark.
-  const double z = model.depth_mm / 2, r = rim - k * z;
+  const double spacing = 2 * CV_PI / model.num_struts;
+  const double z = model.depth_mm / 2, r = model.RimRadiusMm() - (model.RimRadiusMm() - model.ThroatRadiusMm()) / 2;
   EXPECT_DOUBLE_EQ(DrogueAlbedo(model, DrogueSurface::kFunnel,
                                 {r * std::cos(spacing / 2), r * std::sin(spacing / 2), z}),
                    model.dark_albedo);
   model.panel_pattern_seed = 8;
-  std::vector<std::vector<double>> other;
-  for (int panel = 0; panel < model.num_struts; ++panel) {
-    const double a = spacing * (panel + 1);
-    std::vector<double> stripes;
-    for (int band = 0; band < model.num_bands; ++band) {
-      const double zb = (band + 0.5) * model.depth_mm / model.num_bands, rb = rim - k * zb;
-      stripes.push_back(DrogueAlbedo(model, DrogueSurface::kFunnel, {rb * std::cos(a), rb * std::sin(a), zb}));
-    }
-    other.push_back(stripes);
-  }
-  EXPECT_NE(other, panels);  // another seed, another canopy
+  EXPECT_NE(PanelStripes(model), panels);  // another seed, another canopy
 }
 
 TEST(IntersectBore, RayDownTheAxisMeetsTheBottomLitBySunAlongTheAxisOnly) {
