@@ -131,8 +131,9 @@ struct RaySample {
   float inverse_depth = 0;
 };
 
-// Texels of the cloud noise's coarsest cell.
-constexpr int kCloudCellTexels = 32;
+// Texels of the cloud noise's coarsest cell (the 512-texel texture spans 32 cells, so its
+// mirror lines, 16 cells off the axis, stay outside the view).
+constexpr int kCloudCellTexels = 16;
 // The tanker's panel texture: mm per texel, and its seams (every kSeamMm along x and z,
 // kSeamWidthMm wide, at kSeamAlbedoFactor of the panels' albedo).
 constexpr double kTankerMmPerTexel = 20;
@@ -171,8 +172,9 @@ float SkyRadiance(const CameraScene& scene, const cv::Vec3d& unit) {
   if (o.cloud_cover > 0) {
     const double texels_per_deg = kCloudCellTexels / o.cloud_cell_deg;
     const double azimuth_deg = std::atan2(unit[0], unit[2]) * 180 / CV_PI;
-    const double noise = SampleTexture(scene.background->texture, azimuth_deg * texels_per_deg,
-                                       elevation_deg * texels_per_deg);
+    const double center = scene.background->texture.cols / 2.0;
+    const double noise = SampleTexture(scene.background->texture, center + azimuth_deg * texels_per_deg,
+                                       center + elevation_deg * texels_per_deg);
     // The noise is equalized (uniform in [0, 1]): above 1 - cover is cloud, soft-edged.
     const double density = std::clamp((noise - (1 - o.cloud_cover)) / 0.1, 0.0, 1.0);
     gray += density * (o.cloud_gray - gray);
@@ -263,19 +265,21 @@ RaySample Trace(const CameraScene& scene, double x, double y, bool test_drogue) 
   return {SampleBackground(*scene.background, p[0], p[1]), static_cast<float>(1 / t_background)};
 }
 
-// Renders one camera. Pixels inside `box` test the drogue, with up to supersampling^2 rays
-// for each of `scenes` (the sub-frames of the exposure: the drogue's poses; the pixel is
-// their mean); every pixel tests the probe. `inverse_depth` (if not null) gets each pixel
-// center ray's in the middle scene.
+// Renders one camera. Pixels inside `box` test the drogue, with up to supersampling^2 rays;
+// with several `scenes` (the sub-frames of the exposure: the drogue's poses) instead one ray
+// per sub-frame, each through its own subpixel position (spread so that time and position
+// do not correlate), the pixel being their mean. Every pixel tests the probe.
+// `inverse_depth` (if not null) gets each pixel center ray's in the middle scene.
 cv::Mat RenderCamera(const std::vector<CameraScene>& scenes, const PixelRays& rays, cv::Rect box,
                      int supersampling, cv::Mat* inverse_depth) {
   const cv::Size size = rays.size;
   const int s = supersampling;
   const CameraScene& middle = scenes[scenes.size() / 2];
-  // The ray through the subpixel (i, j) of pixel (u, v): the bilinear interpolation of the
-  // pixel rays (within ~1e-8 px of the lens inverse), refined by two iterations of it.
-  auto sample = [&](const CameraScene& scene, int u, int v, int i, int j) {
-    const double pu = u + (i + 0.5) / s - 0.5, pv = v + (j + 0.5) / s - 0.5;
+  // The ray through the subpixel position (u + x - 0.5, v + y - 0.5), x and y in [0, 1): the
+  // bilinear interpolation of the pixel rays (within ~1e-8 px of the lens inverse), refined
+  // by two iterations of it.
+  auto sample_at = [&](const CameraScene& scene, int u, int v, double x, double y) {
+    const double pu = u + x - 0.5, pv = v + y - 0.5;
     const int u0 = std::clamp(static_cast<int>(std::floor(pu)), 0, size.width - 2);
     const int v0 = std::clamp(static_cast<int>(std::floor(pv)), 0, size.height - 2);
     const double a = pu - u0, b = pv - v0;
@@ -284,6 +288,10 @@ cv::Mat RenderCamera(const std::vector<CameraScene>& scenes, const PixelRays& ra
     const cv::Vec2d start = (1 - b) * ((1 - a) * r0[0] + a * r0[1]) + b * ((1 - a) * r1[0] + a * r1[1]);
     const cv::Vec2d xy = IterateUndistortion(rays.K, rays.D, {pu, pv}, start, 2);
     return Trace(scene, xy[0], xy[1], true).radiance;
+  };
+  // The subpixel (i, j) of the supersampling grid.
+  auto sample = [&](const CameraScene& scene, int u, int v, int i, int j) {
+    return sample_at(scene, u, v, (i + 0.5) / s, (j + 0.5) / s);
   };
   // The supersampled pixel (u, v) in one scene: the corners of the subpixel grid first; the
   // whole grid only where they disagree.
@@ -316,9 +324,21 @@ cv::Mat RenderCamera(const std::vector<CameraScene>& scenes, const PixelRays& ra
           out[u] = Trace(middle, xy[u][0], xy[u][1], false).radiance;
           continue;
         }
-        float sum = 0;
-        for (const CameraScene& scene : scenes) sum += pixel(scene, u, v, xy[u]);
-        out[u] = sum / static_cast<float>(scenes.size());
+        if (scenes.size() == 1) {
+          out[u] = pixel(scenes[0], u, v, xy[u]);
+          continue;
+        }
+        // Sub-frame k at the subpixel (frac(0.5 + k g), frac(0.5 + k h)), g and h the golden
+        // and silver ratios' fractions: additive low-discrepancy sequences, evenly spread
+        // and uncorrelated with the time order k.
+        const int n = static_cast<int>(scenes.size());
+        double sum = 0;
+        for (int k = 0; k < n; ++k) {
+          double unused;
+          sum += sample_at(scenes[k], u, v, std::modf(0.5 + k * 0.6180339887498949, &unused),
+                           std::modf(0.5 + k * 0.4142135623730950, &unused));
+        }
+        out[u] = static_cast<float>(sum / n);
       }
     }
   });

@@ -152,7 +152,8 @@ struct StereoFrame {
 // Per-pixel rays are cached for the last rig used (thread-safe).
 // Motion blur: with `exposure_poses` (the drogue's poses at the sub-frames of the exposure)
 // each pixel of the drogue's boxes (their union over the sub-frames) is the mean over the
-// sub-frames; `pose` (the pose at mid-exposure) still gives the ground truth and the boxes.
+// sub-frames (one ray each, at spread subpixel positions); `pose` (the pose at mid-exposure)
+// still gives the ground truth and the boxes.
 StereoFrame RenderStereo(const RenderOptions& options, const StereoRig& rig,
                          const DrogueModel& model, const std::optional<DroguePose>& pose,
                          const Background& background, const Lighting& lighting = {},

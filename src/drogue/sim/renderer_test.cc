@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <optional>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <opencv2/calib3d.hpp>
@@ -345,13 +347,19 @@ TEST(RenderOptions, CheckRejectsBadValues) {
   BackgroundOptions background;
   background.mm_per_texel = 0;
   EXPECT_THROW(background.Check(), InputError);
+  lighting = {};
+  lighting.sun_angular_diameter_deg = 20;
+  EXPECT_THROW(lighting.Check(), InputError);
+  for (const auto& set : std::vector<std::function<void(BackgroundOptions&)>>{
+           [](BackgroundOptions& o) { o.type = "clouds"; },
+           [](BackgroundOptions& o) { o.cloud_cover = 1.5; },
+           [](BackgroundOptions& o) { o.tanker_far_mm = o.tanker_near_mm; }}) {
+    background = {};
+    set(background);
+    EXPECT_THROW(background.Check(), InputError);
+  }
 }
 
-}  // namespace
-}  // namespace drogue
-
-namespace drogue {
-namespace {
 
 // A flat, uniformly dark sky (no clouds, no sun disc): nothing of it competes with the drogue.
 Background DarkSky(double gray = 20) {
@@ -489,21 +497,6 @@ TEST(RenderStereo, TankerUndersideLiesAtItsHeightAboveTheRigFromItsNearEdgeOn) {
   EXPECT_EQ(frame.left_inverse_depth.at<float>(above, 320), 0);  // the sky: at infinity
   // Shaded by the ambient light only: far darker than the sky.
   EXPECT_LT(frame.left_radiance.at<float>(below, 320), 0.6 * frame.left_radiance.at<float>(above, 320));
-}
-
-TEST(BackgroundOptions, CheckRejectsAnUnknownTypeAndSkyValuesOutOfRange) {
-  BackgroundOptions options;
-  options.type = "clouds";
-  EXPECT_THROW(options.Check(), InputError);
-  options = {};
-  options.cloud_cover = 1.5;
-  EXPECT_THROW(options.Check(), InputError);
-  options = {};
-  options.tanker_far_mm = options.tanker_near_mm;
-  EXPECT_THROW(options.Check(), InputError);
-  Lighting lighting;
-  lighting.sun_angular_diameter_deg = 20;
-  EXPECT_THROW(lighting.Check(), InputError);
 }
 
 }  // namespace

@@ -353,11 +353,6 @@ TEST(RenderScenarioFrame, GroundTruthSurvivesTheDatasetFiles) {
   EXPECT_TRUE(dataset.Load(1).error.empty());
 }
 
-}  // namespace
-}  // namespace drogue
-
-namespace drogue {
-namespace {
 
 // A drogue with a wide plain rim annulus in front of a flat dark sky, `exposure_ms` long,
 // moving along +x at `speed_mm_per_s`.
@@ -405,7 +400,7 @@ TEST(RenderScenarioFrame, MotionBlurOfAMovingEdgeIsVelocityTimesExposureWideAndT
   const double sharp = RampWidthPx(a.left_radiance, v, u0, u1, low, high);
   const double blurred = RampWidthPx(b.left_radiance, v, u0, u1, low, high);
   std::printf("edge ramp: still %.2f px, moving %.2f px (expected %.2f)\n", sharp, blurred, expected_px);
-  EXPECT_LT(sharp, 1.0);
+  EXPECT_LT(sharp, 1.6);  // one anti-aliased pixel: at most 6 * 0.25
   EXPECT_NEAR(blurred, expected_px, 0.08 * expected_px + 0.5);
 }
 

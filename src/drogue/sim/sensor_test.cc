@@ -22,6 +22,16 @@ cv::Mat Ramp() {
   return radiance;
 }
 
+// A sensor with only the options under test: no blur, no noise, unit gains.
+SensorOptions PlainSensor() {
+  SensorOptions options;
+  options.blur_sigma_px = 0;
+  options.read_noise_gray = 0;
+  options.shot_noise_gray = 0;
+  options.gain_right = 1;
+  return options;
+}
+
 TEST(ApplySensor, DisabledSensorOnlyRoundsAndClips) {
   SensorOptions options;
   options.enabled = false;
@@ -38,10 +48,7 @@ TEST(ApplySensor, DisabledSensorOnlyRoundsAndClips) {
 }
 
 TEST(ApplySensor, GainScalesTheSignalPerCamera) {
-  SensorOptions options;
-  options.blur_sigma_px = 0;
-  options.read_noise_gray = 0;
-  options.shot_noise_gray = 0;
+  SensorOptions options = PlainSensor();
   options.gain_right = 0.9;
   const cv::Mat radiance(10, 10, CV_32FC1, cv::Scalar(200));
   EXPECT_EQ(ApplySensor(options, radiance, Camera::kLeft, 1, 0).at<uchar>(5, 5), 200);
@@ -79,16 +86,6 @@ TEST(ApplySensor, NoiseHasTheModelledVariance) {
   }
   // The two cameras draw independent noise.
   EXPECT_LT(std::abs(left_noise.dot(right_noise)) / std::sqrt(left_noise.dot(left_noise) * right_noise.dot(right_noise)), 0.02);
-}
-
-// A sensor with only the options under test: no blur, no noise, unit gains.
-SensorOptions PlainSensor() {
-  SensorOptions options;
-  options.blur_sigma_px = 0;
-  options.read_noise_gray = 0;
-  options.shot_noise_gray = 0;
-  options.gain_right = 1;
-  return options;
 }
 
 TEST(ApplySensor, PerCameraGainRatioUpTo2xIsMeasuredOnAFlatPatchWithNoise) {
