@@ -361,13 +361,17 @@ TEST(RenderOptions, CheckRejectsBadValues) {
 }
 
 
-// A flat, uniformly dark sky (no clouds, no sun disc): nothing of it competes with the drogue.
-Background DarkSky(double gray = 20) {
+// A sky background from the horizon's to the zenith's gray level (no clouds).
+BackgroundOptions Sky(double horizon_gray, double zenith_gray) {
   BackgroundOptions options;
   options.type = "sky";
-  options.horizon_gray = options.zenith_gray = gray;
-  return MakeBackground(options);
+  options.horizon_gray = horizon_gray;
+  options.zenith_gray = zenith_gray;
+  return options;
 }
+
+// A flat, uniformly dark sky (no sun disc): nothing of it competes with the drogue.
+Background DarkSky() { return MakeBackground(Sky(20, 20)); }
 
 TEST(RenderStereo, GlintOfAFlatMetalCouplingSitsWhereTheSunsMirrorDirectionMeetsTheCamera) {
   const StereoRig rig = SmallPaperRig({640, 480});
@@ -454,10 +458,7 @@ TEST(RenderStereo, SunDownTheBoreLightsItsBottomAndAnObliqueSunLeavesItDark) {
 
 TEST(RenderStereo, SkyShowsTheSunDiscInItsDirectionInBothCamerasAndTheGradientElsewhere) {
   const StereoRig rig = SmallPaperRig({640, 480});
-  BackgroundOptions options;
-  options.type = "sky";
-  options.horizon_gray = 220;
-  options.zenith_gray = 160;
+  const BackgroundOptions options = Sky(220, 160);
   Lighting lighting;
   lighting.direction_to_light_in_left = {0.1, -0.05, 1};  // ahead, a little up and right
   lighting.sun_angular_diameter_deg = 2;
@@ -480,8 +481,7 @@ TEST(RenderStereo, SkyShowsTheSunDiscInItsDirectionInBothCamerasAndTheGradientEl
 
 TEST(RenderStereo, TankerUndersideLiesAtItsHeightAboveTheRigFromItsNearEdgeOn) {
   const StereoRig rig = SmallPaperRig({640, 480});
-  BackgroundOptions options;
-  options.type = "sky";
+  BackgroundOptions options = Sky(225, 160);
   options.tanker_height_mm = 3000;
   options.tanker_near_mm = 15000;
   RenderOptions render;
