@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <future>
 #include <iterator>
 #include <set>
 
@@ -125,21 +126,26 @@ Dataset::Frame Dataset::Load(int id) const {
 
 Dataset::Frame LoadFramePair(int id, const std::string& left_path, const std::string& right_path,
                              const StereoRig& rig) {
+  // The error of one image, "" when it was read into `image`.
+  const auto load = [&rig](const std::string& path, cv::Mat& image) -> std::string {
+    if (!fs::exists(path)) return path + ": missing";
+    try {
+      image = ReadGrayImage(path);
+      CheckImageSize(rig, image.size(), path);
+      return "";
+    } catch (const InputError& e) {  // reported in the frame, not thrown: the run goes on
+      image.release();
+      return e.what();
+    }
+  };
   Dataset::Frame frame;
   frame.id = id;
-  for (const auto& [path, image] : {std::pair{&left_path, &frame.left}, {&right_path, &frame.right}}) {
-    std::string error;
-    if (!fs::exists(*path)) {
-      error = *path + ": missing";
-    } else {
-      try {
-        *image = ReadGrayImage(*path);
-        CheckImageSize(rig, image->size(), *path);
-      } catch (const InputError& e) {  // reported in the frame, not thrown: the run goes on
-        image->release();
-        error = e.what();
-      }
-    }
+  // The two decodes run in parallel: on more than one core a pair is read in about the time
+  // of one image.
+  std::future<std::string> right_error =
+      std::async(std::launch::async, load, std::cref(right_path), std::ref(frame.right));
+  const std::string left_error = load(left_path, frame.left);
+  for (const std::string& error : {left_error, right_error.get()}) {
     if (!error.empty()) frame.error += (frame.error.empty() ? "" : "; ") + error;
   }
   return frame;

@@ -21,6 +21,9 @@
 namespace drogue {
 namespace {
 
+// Frames read ahead of the one processed (PrefetchSource).
+constexpr int kPrefetchDepth = 2;
+
 struct TrackArgs {
   std::string dir, calib, calib_right, left_video, right_video, left_glob, right_glob;
   std::string out = "-";
@@ -74,9 +77,6 @@ void RunTrack(TrackArgs& args) {
   }
   CheckInput(args.loop == 1 || dataset, "--loop: needs a dataset directory");
   CheckInput(args.play_fps == 0 || args.realtime, "--play-fps: needs --realtime");
-  std::unique_ptr<RealtimeSource> live;
-  if (args.realtime) live = std::make_unique<RealtimeSource>(*source, args.play_fps);
-  FrameSource& frames = live ? *live : *source;
   std::unique_ptr<BoxSource> boxes;
   if (args.box_from_groundtruth) {
     CheckInput(dataset.has_value(), "track: --box-from-groundtruth needs a dataset directory");
@@ -90,6 +90,16 @@ void RunTrack(TrackArgs& args) {
   ResultsWriter writer(args.out);
   std::optional<OverlayWriter> overlay;
   if (!args.overlay.empty()) overlay.emplace(args.overlay, args.overlay_fps);
+  // Live mode reads on its own thread, keeping only the newest frame; otherwise the next
+  // frames are read while this one is processed.
+  std::unique_ptr<RealtimeSource> live;
+  std::unique_ptr<PrefetchSource> prefetch;
+  if (args.realtime) {
+    live = std::make_unique<RealtimeSource>(*source, args.play_fps);
+  } else {
+    prefetch = std::make_unique<PrefetchSource>(*source, kPrefetchDepth);
+  }
+  FrameSource& frames = live ? static_cast<FrameSource&>(*live) : *prefetch;
   Progress progress("track", std::max(source->num_frames(), 0));
   const SequenceSummary summary =
       RunSequence(args.sequence, frames, *boxes, writer, [&](const SequenceProgress& p) {
@@ -103,6 +113,8 @@ void RunTrack(TrackArgs& args) {
   std::fprintf(stderr, "track: %d frames, %d lost, %d unreadable, %d detector runs%s\n",
                summary.frames, summary.lost, summary.unreadable, summary.detections,
                live ? (", " + std::to_string(live->dropped()) + " dropped").c_str() : "");
+  std::fprintf(stderr, "  %.2f s wall, %.1f frames/s\n", summary.wall_s,
+               summary.wall_s > 0 ? summary.frames / summary.wall_s : 0.0);
   for (const auto& [stage, t] : summary.timing) {
     std::fprintf(stderr, "  %-8s median %8.2f ms   p95 %8.2f ms\n", stage.c_str(), t.median_ms,
                  t.p95_ms);

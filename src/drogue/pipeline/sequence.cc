@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <limits>
+#include <utility>
 
 #include <opencv2/imgproc.hpp>
 
@@ -118,6 +119,61 @@ bool VideoPairSource::Next(Dataset::Frame& frame) {
   return true;
 }
 
+PrefetchSource::PrefetchSource(FrameSource& source, int depth) : source_(source) {
+  CheckInput(depth >= 1, "prefetch depth " + std::to_string(depth) + ": must be at least 1");
+  depth_ = static_cast<std::size_t>(depth);
+  reader_ = std::thread([this] { Read(); });
+}
+
+PrefetchSource::~PrefetchSource() {
+  {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    stopping_ = true;
+  }
+  changed_.notify_all();
+  reader_.join();
+}
+
+void PrefetchSource::Read() {
+  for (bool more = true; more;) {
+    {
+      std::unique_lock<std::mutex> lock(mutex_);
+      changed_.wait(lock, [this] { return ready_.size() < depth_ || stopping_; });
+      if (stopping_) return;
+    }
+    Dataset::Frame frame;
+    std::exception_ptr error;
+    try {
+      more = source_.Next(frame);
+    } catch (...) {
+      more = false;
+      error = std::current_exception();
+    }
+    const std::lock_guard<std::mutex> lock(mutex_);
+    if (more) {
+      frame.captured = std::chrono::steady_clock::now();
+      ready_.push_back(std::move(frame));
+    } else {
+      error_ = error;
+      ended_ = true;
+    }
+    changed_.notify_all();
+  }
+}
+
+bool PrefetchSource::Next(Dataset::Frame& frame) {
+  std::unique_lock<std::mutex> lock(mutex_);
+  changed_.wait(lock, [this] { return !ready_.empty() || ended_; });
+  if (ready_.empty()) {
+    if (error_) std::rethrow_exception(std::exchange(error_, nullptr));
+    return false;
+  }
+  frame = std::move(ready_.front());
+  ready_.pop_front();
+  changed_.notify_all();
+  return true;
+}
+
 void SequenceOptions::Check() const {
   locate.Check();
   filter_options.Check();
@@ -187,6 +243,7 @@ SequenceSummary SequenceRunner::Summary() const {
 SequenceSummary RunSequence(const SequenceOptions& options, FrameSource& source,
                             BoxSource& boxes, ResultsWriter& writer,
                             const std::function<void(const SequenceProgress&)>& on_frame) {
+  const auto start = std::chrono::steady_clock::now();
   SequenceRunner runner(options, source.rig(), boxes);
   Dataset::Frame frame;
   while (source.Next(frame)) {
@@ -194,7 +251,10 @@ SequenceSummary RunSequence(const SequenceOptions& options, FrameSource& source,
     writer.Write(result);
     if (on_frame) on_frame({runner.frames(), source.num_frames(), frame.error, &frame, &result});
   }
-  return runner.Summary();
+  SequenceSummary summary = runner.Summary();
+  summary.wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return summary;
 }
 
 }  // namespace drogue

@@ -3,10 +3,15 @@
 // source (pipeline/box_source.h), stages 2-3, the optional temporal filter, per-stage times.
 #pragma once
 
+#include <condition_variable>
+#include <deque>
+#include <exception>
 #include <functional>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <opencv2/videoio.hpp>
@@ -86,6 +91,39 @@ class RecordingSource : public FrameSource {
   std::size_t next_ = 0;
 };
 
+// Reads `source` ahead on a thread of its own, so that the next frames are decoded while the
+// pipeline works on this one: the reader reads a frame whenever fewer than `depth` wait
+// (nothing is dropped; for the newest frame of a live input see pipeline/realtime.h). Frames
+// come out in the source's order, each with `captured` set to the time it was ready, from
+// which the runner measures its latency (which so counts the wait behind the frames before
+// it). A frame the source could not read comes out with its error, as from the source itself. An exception of the source is thrown by Next() once the
+// frames before it are out. Destroying the prefetcher stops and joins the reader (after the
+// frame it is reading). Throws InputError unless depth >= 1.
+class PrefetchSource : public FrameSource {
+ public:
+  PrefetchSource(FrameSource& source, int depth);
+  ~PrefetchSource() override;
+  PrefetchSource(const PrefetchSource&) = delete;
+  PrefetchSource& operator=(const PrefetchSource&) = delete;
+
+  const StereoRig& rig() const override { return source_.rig(); }
+  int num_frames() const override { return source_.num_frames(); }
+  bool Next(Dataset::Frame& frame) override;
+
+ private:
+  void Read();
+
+  FrameSource& source_;
+  std::size_t depth_ = 0;
+  std::mutex mutex_;
+  std::condition_variable changed_;  // a frame added or taken, the end, or stopping
+  std::deque<Dataset::Frame> ready_;
+  std::exception_ptr error_;  // the source's exception, after the frames in ready_
+  bool ended_ = false;
+  bool stopping_ = false;
+  std::thread reader_;  // last: started once the members it uses exist
+};
+
 struct SequenceOptions {
   LocateOptions locate;
   // Constant-velocity Kalman filter on the 3D center and axis (methods that give 3D); the
@@ -116,6 +154,7 @@ class StageTimes {
 
 struct SequenceSummary {
   int frames = 0;
+  double wall_s = 0;         // RunSequence: from its start to the last frame's result
   int lost = 0;              // status "lost" (including unreadable frames)
   int unreadable = 0;        // frames that could not be read
   int detections = 0;        // frames where the detector ran (first detection and re-detections)

@@ -1,7 +1,10 @@
 #include "drogue/pipeline/sequence.h"
 
+#include <atomic>
+#include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <thread>
 #include <unistd.h>
 
 #include <gtest/gtest.h>
@@ -183,6 +186,121 @@ TEST(DatasetSource, PlaysTheDatasetLoopsTimesWithTheFrameNumbersRepeating) {
   EXPECT_THROW(DatasetSource(dataset, 0), InputError);
   EXPECT_THROW(DatasetSource(dataset, 1 << 30), InputError);  // 2^31 frames: beyond an int
   std::filesystem::remove_all(dir);
+}
+
+// A dataset of `count` small frames, frame i's pixels i (left) and i + 100 (right), frame
+// `broken`'s right image a file that is no image; removed with the object.
+class SmallDataset {
+ public:
+  SmallDataset(int count, int broken)
+      : dir_(std::filesystem::temp_directory_path() /
+             ("drogue_sequence_test_prefetch_" + std::to_string(getpid()))) {
+    const StereoRig rig = SmallPaperRig({64, 48});
+    DatasetWriter writer(dir_.string(), rig);
+    for (int id = 0; id < count; ++id) {
+      writer.Add(id, cv::Mat(rig.image_size, CV_8UC1, cv::Scalar(id)),
+                 cv::Mat(rig.image_size, CV_8UC1, cv::Scalar(id + 100)), std::nullopt);
+    }
+    writer.Finish();
+    std::ofstream(FramePath(dir_.string(), "right", broken)) << "not a png";
+  }
+  ~SmallDataset() { std::filesystem::remove_all(dir_); }
+  std::string dir() const { return dir_.string(); }
+
+ private:
+  std::filesystem::path dir_;
+};
+
+std::vector<Dataset::Frame> ReadAll(FrameSource& source) {
+  std::vector<Dataset::Frame> frames;
+  for (Dataset::Frame frame; source.Next(frame);) frames.push_back(frame);
+  return frames;
+}
+
+bool SamePixels(const cv::Mat& a, const cv::Mat& b) {
+  return a.size() == b.size() && a.type() == b.type() && cv::norm(a, b, cv::NORM_INF) == 0;
+}
+
+TEST(PrefetchSource, DeliversTheSourcesFramesInOrderWithTheUnreadableOneAsItsOneError) {
+  constexpr int kFrames = 7;
+  constexpr int kBroken = 3;
+  const SmallDataset files(kFrames, kBroken);
+  const Dataset dataset = Dataset::Open(files.dir());
+  DatasetSource plain_source(dataset, 2);
+  const std::vector<Dataset::Frame> plain = ReadAll(plain_source);
+  ASSERT_EQ(plain.size(), 2u * kFrames);
+  for (int depth : {1, 2, 5}) {
+    DatasetSource source(dataset, 2);
+    PrefetchSource prefetch(source, depth);
+    EXPECT_EQ(prefetch.num_frames(), 2 * kFrames);
+    const std::vector<Dataset::Frame> frames = ReadAll(prefetch);
+    ASSERT_EQ(frames.size(), plain.size()) << "depth " << depth;
+    for (std::size_t i = 0; i < frames.size(); ++i) {
+      EXPECT_EQ(frames[i].id, plain[i].id) << "depth " << depth << ", frame " << i;
+      EXPECT_EQ(frames[i].error, plain[i].error) << "depth " << depth << ", frame " << i;
+      EXPECT_EQ(frames[i].error.empty(), frames[i].id != kBroken);
+      EXPECT_TRUE(SamePixels(frames[i].left, plain[i].left)) << "frame " << i;
+      EXPECT_TRUE(SamePixels(frames[i].right, plain[i].right)) << "frame " << i;
+      EXPECT_TRUE(frames[i].captured.has_value());
+      if (i > 0) {
+        EXPECT_GE(*frames[i].captured, *frames[i - 1].captured);
+      }
+    }
+  }
+  EXPECT_THROW(PrefetchSource(plain_source, 0), InputError);
+}
+
+// Frames 0, 1, ... of 8x8 px without end; Next() throws at frame `throw_at` (-1: never).
+class EndlessSource : public FrameSource {
+ public:
+  explicit EndlessSource(int throw_at) : throw_at_(throw_at) { rig_.image_size = {8, 8}; }
+  const StereoRig& rig() const override { return rig_; }
+  int num_frames() const override { return -1; }
+  bool Next(Dataset::Frame& frame) override {
+    if (next_ == throw_at_) throw InputError("frame " + std::to_string(next_) + ": broken");
+    frame = {};
+    frame.id = next_++;
+    frame.left = frame.right = cv::Mat::zeros(8, 8, CV_8UC1);
+    return true;
+  }
+  int read() const { return next_; }
+
+ private:
+  StereoRig rig_;
+  int throw_at_;
+  std::atomic<int> next_ = 0;  // read by the test while the reader reads
+};
+
+TEST(PrefetchSource, StopsWhenDestroyedBeforeTheEndAndReadsAtMostDepthFramesAhead) {
+  EndlessSource source(-1);
+  {
+    PrefetchSource prefetch(source, 2);
+    Dataset::Frame frame;
+    ASSERT_TRUE(prefetch.Next(frame));
+    EXPECT_EQ(frame.id, 0);
+    // Frame 0 taken, 1 and 2 waiting (a loaded machine may take a while to read them).
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+    while (source.read() < 3 && std::chrono::steady_clock::now() < deadline) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    // The reader waits for room now, instead of reading frame 3.
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    // A consumer that stops early (an exception in the pipeline) destroys the prefetcher
+    // while its reader waits: the destructor returns.
+  }
+  EXPECT_EQ(source.read(), 3);
+}
+
+TEST(PrefetchSource, ASourceExceptionComesOutOfNextAfterTheFramesBeforeIt) {
+  EndlessSource source(2);
+  PrefetchSource prefetch(source, 1);
+  Dataset::Frame frame;
+  ASSERT_TRUE(prefetch.Next(frame));
+  EXPECT_EQ(frame.id, 0);
+  ASSERT_TRUE(prefetch.Next(frame));
+  EXPECT_EQ(frame.id, 1);
+  EXPECT_THROW(prefetch.Next(frame), InputError);
+  EXPECT_FALSE(prefetch.Next(frame));  // the stream has ended
 }
 
 TEST(StageTimes, SummarizesEachStageInPipelineOrder) {

@@ -1,10 +1,11 @@
 #include "drogue/util/image_io.h"
 
-#include <fcntl.h>
 #include <unistd.h>
 
 #include <cstdio>
 #include <fstream>
+#include <mutex>
+#include <string>
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -63,31 +64,57 @@ std::optional<cv::Size> JpegSize(std::istream& in) {
   return std::nullopt;
 }
 
-// Sends stderr (file descriptor 2) to /dev/null while alive. libpng's default warning and
-// error handlers, which OpenCV's PNG decoder keeps, print "libpng warning: ..." there.
+// Sends stderr (file descriptor 2) to a temporary file while any decode is running.
+// libpng's default warning and error handlers, which OpenCV's PNG decoder keeps, print
+// "libpng warning: ...\n" there; other threads (the progress line of a run whose frames are
+// decoded on a reader thread) may write meanwhile. Decodes running in parallel share one
+// redirection: the first one in starts it; the last one out ends it and passes on what was
+// written except libpng's lines. Both switches hold stderr's stdio lock, so that no other
+// thread's line is split or passed by what is passed on.
 class StderrSilenced {
  public:
   StderrSilenced() {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    if (users_++ > 0) return;
+    capture_ = std::tmpfile();
+    if (!capture_) return;  // then libpng's lines get through
+    flockfile(stderr);
     std::fflush(stderr);
     saved_ = dup(2);
-    const int null = open("/dev/null", O_WRONLY);
-    if (null >= 0) {
-      dup2(null, 2);
-      close(null);
-    }
+    if (saved_ >= 0) dup2(fileno(capture_), 2);
+    funlockfile(stderr);
   }
   ~StderrSilenced() {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    if (--users_ > 0 || !capture_) return;
+    flockfile(stderr);
     std::fflush(stderr);
     if (saved_ >= 0) {
       dup2(saved_, 2);
       close(saved_);
+      saved_ = -1;
+      std::string text;
+      std::rewind(capture_);
+      for (int c; (c = std::fgetc(capture_)) != EOF;) text.push_back(static_cast<char>(c));
+      for (std::size_t at; (at = text.find("libpng ")) != std::string::npos;) {
+        const std::size_t end = text.find('\n', at);
+        text.erase(at, end == std::string::npos ? std::string::npos : end + 1 - at);
+      }
+      std::fwrite(text.data(), 1, text.size(), stderr);
+      std::fflush(stderr);
     }
+    funlockfile(stderr);
+    std::fclose(capture_);
+    capture_ = nullptr;
   }
   StderrSilenced(const StderrSilenced&) = delete;
   StderrSilenced& operator=(const StderrSilenced&) = delete;
 
  private:
-  int saved_ = -1;
+  static inline std::mutex mutex_;  // guards the members below
+  static inline int users_ = 0;     // decodes running
+  static inline std::FILE* capture_ = nullptr;
+  static inline int saved_ = -1;    // the real stderr while redirected
 };
 
 }  // namespace

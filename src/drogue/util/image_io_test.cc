@@ -2,9 +2,13 @@
 
 #include <unistd.h>
 
+#include <atomic>
+#include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -54,6 +58,48 @@ TEST(ReadGrayImage, RefusesAPngHeaderClaimingMoreThanTheLimit) {
     EXPECT_EQ(std::string(e.what()), path + ": the header claims 100000x8192 px, more than the "
                                             "limit of 67108864 px");
   }
+  fs::remove(path);
+}
+
+
+// The PNG of `image` with a tEXt chunk of wrong CRC after its IHDR (8 + 25 bytes): readable,
+// and libpng warns about it.
+std::string WarningPng(const cv::Mat& image) {
+  const std::string path = Encoded("_warns.png", image);
+  std::ifstream in(path, std::ios::binary);
+  const std::string png((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string chunk("\0\0\0\4tEXta\0bc\0\0\0\0", 16);  // length 4, CRC 0
+  std::ofstream(path, std::ios::binary) << png.substr(0, 33) + chunk + png.substr(33);
+  return path;
+}
+
+TEST(ReadGrayImage, KeepsWhatOtherThreadsWriteToStderrDuringParallelDecodesButNotLibpngsWarnings) {
+  cv::Mat image(600, 800, CV_8UC1);
+  cv::randu(image, 0, 256);  // noise: a slow decode
+  const std::string path = WarningPng(image);
+  testing::internal::CaptureStderr();
+  cv::imread(path, cv::IMREAD_GRAYSCALE);
+  ASSERT_NE(testing::internal::GetCapturedStderr().find("libpng warning"), std::string::npos);
+
+  constexpr int kLines = 100;
+  testing::internal::CaptureStderr();
+  std::atomic<bool> done = false;
+  std::vector<std::thread> decoders;
+  for (int t = 0; t < 2; ++t) {
+    decoders.emplace_back([&] {
+      while (!done) EXPECT_EQ(cv::norm(ReadGrayImage(path), image, cv::NORM_INF), 0);
+    });
+  }
+  std::string expected;
+  for (int i = 0; i < kLines; ++i) {
+    const std::string line = "line " + std::to_string(i) + "\n";
+    std::fputs(line.c_str(), stderr);
+    expected += line;
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  done = true;
+  for (std::thread& decoder : decoders) decoder.join();
+  EXPECT_EQ(testing::internal::GetCapturedStderr(), expected);
   fs::remove(path);
 }
 
