@@ -62,11 +62,15 @@ TEST_F(LocateCli, TracksEveryFrameOfTheDataset) {
     const nlohmann::json j = nlohmann::json::parse(line);
     const auto truth = *dataset.GroundTruthFor(j["frame"].get<int>());
     ASSERT_EQ(j["status"], "ok") << line;
+    EXPECT_EQ(j["frame"], dataset.frame_ids()[count]) << line;  // read ahead, in order
     EXPECT_NEAR(j["center_px"][0].get<double>(), truth.center_px.x, kCenterTolerancePx);
     EXPECT_NEAR(j["center_px"][1].get<double>(), truth.center_px.y, kCenterTolerancePx);
+    EXPECT_GE(j["latency_ms"].get<double>(), 0) << line;
     ++count;
   }
   EXPECT_EQ(count, dataset.num_frames());
+  EXPECT_NE(run.err.find(" frames/s"), std::string::npos) << run.err;
+  EXPECT_NE(run.err.find("latency  median"), std::string::npos) << run.err;
 }
 
 TEST_F(LocateCli, LocateWithoutABoxAndTrackGiveTheSameCenter) {

@@ -6,8 +6,8 @@
 //
 // Required keys: frame (integer >= 0) and status ("ok" or "lost"). An "ok" frame carries
 // center_px; a "lost" frame carries none of center_px, center_mm, axis (never a made-up
-// value) and its message says why. Optional: latency_ms (>= 0, `drogue track --realtime`:
-// from the frame's arrival to its result), timestamp_ns (integer >= 0, of a recording
+// value) and its message says why. Optional: latency_ms (>= 0, `drogue track`: from the
+// frame's arrival, its two images read and decoded, to its result), timestamp_ns (integer >= 0, of a recording
 // that has timestamps: dataset/recording.h), center_mm, axis, box, confidence (in [0,1]),
 // sigma_px, method, timing_ms (object of non-negative numbers, kept in the order written),
 // message. So the minimal line, which any other tool can write, is
@@ -48,7 +48,7 @@ struct FrameResult {
   std::optional<cv::Rect2d> box_px;       // raw left image, px
   std::optional<double> confidence;       // [0,1]
   std::optional<double> sigma_px;         // predicted 1-sigma error per image axis, px
-  std::optional<double> latency_ms;       // live input: from the frame's arrival to its result
+  std::optional<double> latency_ms;       // from the frame's arrival to its result
   std::string method;                     // "" when a line has none (ReadResults fills it)
   std::vector<std::pair<std::string, double>> timing_ms;  // stage, ms; in order, "total" last
   std::string message;

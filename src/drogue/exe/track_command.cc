@@ -77,6 +77,17 @@ void RunTrack(TrackArgs& args) {
   }
   CheckInput(args.loop == 1 || dataset, "--loop: needs a dataset directory");
   CheckInput(args.play_fps == 0 || args.realtime, "--play-fps: needs --realtime");
+  // Live mode reads on its own thread, keeping only the newest frame; otherwise the next
+  // frames are read while this one is processed (the first ones while the detector and the
+  // rectification maps are loaded).
+  std::unique_ptr<RealtimeSource> live;
+  std::unique_ptr<PrefetchSource> prefetch;
+  if (args.realtime) {
+    live = std::make_unique<RealtimeSource>(*source, args.play_fps);
+  } else {
+    prefetch = std::make_unique<PrefetchSource>(*source, kPrefetchDepth);
+  }
+  FrameSource& frames = live ? static_cast<FrameSource&>(*live) : *prefetch;
   std::unique_ptr<BoxSource> boxes;
   if (args.box_from_groundtruth) {
     CheckInput(dataset.has_value(), "track: --box-from-groundtruth needs a dataset directory");
@@ -90,16 +101,6 @@ void RunTrack(TrackArgs& args) {
   ResultsWriter writer(args.out);
   std::optional<OverlayWriter> overlay;
   if (!args.overlay.empty()) overlay.emplace(args.overlay, args.overlay_fps);
-  // Live mode reads on its own thread, keeping only the newest frame; otherwise the next
-  // frames are read while this one is processed.
-  std::unique_ptr<RealtimeSource> live;
-  std::unique_ptr<PrefetchSource> prefetch;
-  if (args.realtime) {
-    live = std::make_unique<RealtimeSource>(*source, args.play_fps);
-  } else {
-    prefetch = std::make_unique<PrefetchSource>(*source, kPrefetchDepth);
-  }
-  FrameSource& frames = live ? static_cast<FrameSource&>(*live) : *prefetch;
   Progress progress("track", std::max(source->num_frames(), 0));
   const SequenceSummary summary =
       RunSequence(args.sequence, frames, *boxes, writer, [&](const SequenceProgress& p) {
