@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <future>
 #include <limits>
 #include <utility>
 
@@ -94,20 +95,27 @@ VideoPairSource::VideoPairSource(const StereoRig& rig, const std::string& left_p
 }
 
 bool VideoPairSource::Next(Dataset::Frame& frame) {
+  // The next image of `capture` in gray; false at its end.
+  const auto read_gray = [](cv::VideoCapture& capture, cv::Mat& gray) {
+    cv::Mat image;
+    if (!capture.read(image)) return false;
+    if (image.channels() == 1) {
+      gray = image;
+    } else {
+      cv::cvtColor(image, gray, cv::COLOR_BGR2GRAY);
+    }
+    return true;
+  };
+  // The two videos are decoded in parallel.
   cv::Mat left, right;
-  const bool has_left = left_.read(left);
-  const bool has_right = right_.read(right);
-  if (!has_left || !has_right) return false;
+  std::future<bool> has_right =
+      std::async(std::launch::async, read_gray, std::ref(right_), std::ref(right));
+  const bool has_left = read_gray(left_, left);
+  if (!has_right.get() || !has_left) return false;
   frame = {};
   frame.id = next_++;
-  auto gray = [](const cv::Mat& image) {
-    cv::Mat out;
-    if (image.channels() == 1) return image;
-    cv::cvtColor(image, out, cv::COLOR_BGR2GRAY);
-    return out;
-  };
-  frame.left = gray(left);
-  frame.right = gray(right);
+  frame.left = left;
+  frame.right = right;
   if (frame.left.size() != rig_.image_size || frame.right.size() != rig_.image_size) {
     frame.error = "frame " + std::to_string(frame.id) + ": video frames are " +
                   std::to_string(frame.left.cols) + "x" + std::to_string(frame.left.rows) +
