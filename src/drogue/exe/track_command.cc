@@ -133,8 +133,9 @@ void AddTrackCommand(CLI::App& app) {
       "DIR/groundtruth.csv), an EuRoC/ASL recording (DIR/mav0/cam0/data.csv, cam0/data/*.png, "
       "the same for cam1; pairs matched by timestamp, carried as timestamp_ns; with --calib), "
       "two shell patterns of images with --calib, or two videos with --calib. Writes one JSON line per frame in the "
-      "results format (unreadable frames are lost, with the reason, and the run goes on); a "
-      "summary of lost frames, re-detections and per-stage times goes to stderr.");
+      "results format (unreadable frames are lost, with the reason, and the run goes on; "
+      "the next frames are read while one is processed); a summary of lost frames, "
+      "re-detections, wall time, frames/s, per-stage times and latency goes to stderr.");
   cmd->add_option("DIR", args->dir, "Dataset directory");
   cmd->add_option("--calib", args->calib,
                   std::string(kCalibHelp) + ", for --left-video/--right-video");

@@ -70,7 +70,8 @@ std::optional<cv::Size> JpegSize(std::istream& in) {
 // decoded on a reader thread) may write meanwhile. Decodes running in parallel share one
 // redirection: the first one in starts it; the last one out ends it and passes on what was
 // written except libpng's lines. Both switches hold stderr's stdio lock, so that no other
-// thread's line is split or passed by what is passed on.
+// thread's line is split or passed by what is passed on. (libpng writes its message and its
+// newline in two calls: a line another thread writes between them goes with libpng's.)
 class StderrSilenced {
  public:
   StderrSilenced() {

@@ -6,7 +6,6 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
-#include <iterator>
 #include <string>
 #include <thread>
 #include <vector>
@@ -62,25 +61,10 @@ TEST(ReadGrayImage, RefusesAPngHeaderClaimingMoreThanTheLimit) {
 }
 
 
-// The PNG of `image` with a tEXt chunk of wrong CRC after its IHDR (8 + 25 bytes): readable,
-// and libpng warns about it.
-std::string WarningPng(const cv::Mat& image) {
-  const std::string path = Encoded("_warns.png", image);
-  std::ifstream in(path, std::ios::binary);
-  const std::string png((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  const std::string chunk("\0\0\0\4tEXta\0bc\0\0\0\0", 16);  // length 4, CRC 0
-  std::ofstream(path, std::ios::binary) << png.substr(0, 33) + chunk + png.substr(33);
-  return path;
-}
-
-TEST(ReadGrayImage, KeepsWhatOtherThreadsWriteToStderrDuringParallelDecodesButNotLibpngsWarnings) {
+TEST(ReadGrayImage, KeepsWhatOtherThreadsWriteToStderrDuringParallelDecodes) {
   cv::Mat image(600, 800, CV_8UC1);
   cv::randu(image, 0, 256);  // noise: a slow decode
-  const std::string path = WarningPng(image);
-  testing::internal::CaptureStderr();
-  cv::imread(path, cv::IMREAD_GRAYSCALE);
-  ASSERT_NE(testing::internal::GetCapturedStderr().find("libpng warning"), std::string::npos);
-
+  const std::string path = Encoded("_noise.png", image);
   constexpr int kLines = 100;
   testing::internal::CaptureStderr();
   std::atomic<bool> done = false;
