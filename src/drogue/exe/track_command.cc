@@ -21,6 +21,9 @@
 namespace drogue {
 namespace {
 
+// Frames read ahead of the one processed (PrefetchSource).
+constexpr int kPrefetchDepth = 2;
+
 struct TrackArgs {
   std::string dir, calib, calib_right, left_video, right_video, left_glob, right_glob;
   std::string out = "-";
@@ -74,9 +77,17 @@ void RunTrack(TrackArgs& args) {
   }
   CheckInput(args.loop == 1 || dataset, "--loop: needs a dataset directory");
   CheckInput(args.play_fps == 0 || args.realtime, "--play-fps: needs --realtime");
+  // Live mode reads on its own thread, keeping only the newest frame; otherwise the next
+  // frames are read while this one is processed (the first ones while the detector and the
+  // rectification maps are loaded).
   std::unique_ptr<RealtimeSource> live;
-  if (args.realtime) live = std::make_unique<RealtimeSource>(*source, args.play_fps);
-  FrameSource& frames = live ? *live : *source;
+  std::unique_ptr<PrefetchSource> prefetch;
+  if (args.realtime) {
+    live = std::make_unique<RealtimeSource>(*source, args.play_fps);
+  } else {
+    prefetch = std::make_unique<PrefetchSource>(*source, kPrefetchDepth);
+  }
+  FrameSource& frames = live ? static_cast<FrameSource&>(*live) : *prefetch;
   std::unique_ptr<BoxSource> boxes;
   if (args.box_from_groundtruth) {
     CheckInput(dataset.has_value(), "track: --box-from-groundtruth needs a dataset directory");
@@ -103,6 +114,8 @@ void RunTrack(TrackArgs& args) {
   std::fprintf(stderr, "track: %d frames, %d lost, %d unreadable, %d detector runs%s\n",
                summary.frames, summary.lost, summary.unreadable, summary.detections,
                live ? (", " + std::to_string(live->dropped()) + " dropped").c_str() : "");
+  std::fprintf(stderr, "  %.2f s wall, %.1f frames/s\n", summary.wall_s,
+               summary.wall_s > 0 ? summary.frames / summary.wall_s : 0.0);
   for (const auto& [stage, t] : summary.timing) {
     std::fprintf(stderr, "  %-8s median %8.2f ms   p95 %8.2f ms\n", stage.c_str(), t.median_ms,
                  t.p95_ms);
@@ -120,8 +133,9 @@ void AddTrackCommand(CLI::App& app) {
       "DIR/groundtruth.csv), an EuRoC/ASL recording (DIR/mav0/cam0/data.csv, cam0/data/*.png, "
       "the same for cam1; pairs matched by timestamp, carried as timestamp_ns; with --calib), "
       "two shell patterns of images with --calib, or two videos with --calib. Writes one JSON line per frame in the "
-      "results format (unreadable frames are lost, with the reason, and the run goes on); a "
-      "summary of lost frames, re-detections and per-stage times goes to stderr.");
+      "results format (unreadable frames are lost, with the reason, and the run goes on; "
+      "the next frames are read while one is processed); a summary of lost frames, "
+      "re-detections, wall time, frames/s, per-stage times and latency goes to stderr.");
   cmd->add_option("DIR", args->dir, "Dataset directory");
   cmd->add_option("--calib", args->calib,
                   std::string(kCalibHelp) + ", for --left-video/--right-video");

@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <chrono>
+#include <future>
 #include <limits>
+#include <utility>
 
 #include <opencv2/imgproc.hpp>
 
@@ -93,20 +95,27 @@ VideoPairSource::VideoPairSource(const StereoRig& rig, const std::string& left_p
 }
 
 bool VideoPairSource::Next(Dataset::Frame& frame) {
+  // The next image of `capture` in gray; false at its end.
+  const auto read_gray = [](cv::VideoCapture& capture, cv::Mat& gray) {
+    cv::Mat image;
+    if (!capture.read(image)) return false;
+    if (image.channels() == 1) {
+      gray = image;
+    } else {
+      cv::cvtColor(image, gray, cv::COLOR_BGR2GRAY);
+    }
+    return true;
+  };
+  // The two videos are decoded in parallel.
   cv::Mat left, right;
-  const bool has_left = left_.read(left);
-  const bool has_right = right_.read(right);
-  if (!has_left || !has_right) return false;
+  std::future<bool> has_right =
+      std::async(std::launch::async, read_gray, std::ref(right_), std::ref(right));
+  const bool has_left = read_gray(left_, left);
+  if (!has_right.get() || !has_left) return false;
   frame = {};
   frame.id = next_++;
-  auto gray = [](const cv::Mat& image) {
-    cv::Mat out;
-    if (image.channels() == 1) return image;
-    cv::cvtColor(image, out, cv::COLOR_BGR2GRAY);
-    return out;
-  };
-  frame.left = gray(left);
-  frame.right = gray(right);
+  frame.left = left;
+  frame.right = right;
   if (frame.left.size() != rig_.image_size || frame.right.size() != rig_.image_size) {
     frame.error = "frame " + std::to_string(frame.id) + ": video frames are " +
                   std::to_string(frame.left.cols) + "x" + std::to_string(frame.left.rows) +
@@ -115,6 +124,61 @@ bool VideoPairSource::Next(Dataset::Frame& frame) {
     frame.left.release();
     frame.right.release();
   }
+  return true;
+}
+
+PrefetchSource::PrefetchSource(FrameSource& source, int depth) : source_(source) {
+  CheckInput(depth >= 1, "prefetch depth " + std::to_string(depth) + ": must be at least 1");
+  depth_ = static_cast<std::size_t>(depth);
+  reader_ = std::thread([this] { Read(); });
+}
+
+PrefetchSource::~PrefetchSource() {
+  {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    stopping_ = true;
+  }
+  changed_.notify_all();
+  reader_.join();
+}
+
+void PrefetchSource::Read() {
+  for (bool more = true; more;) {
+    {
+      std::unique_lock<std::mutex> lock(mutex_);
+      changed_.wait(lock, [this] { return ready_.size() < depth_ || stopping_; });
+      if (stopping_) return;
+    }
+    Dataset::Frame frame;
+    std::exception_ptr error;
+    try {
+      more = source_.Next(frame);
+    } catch (...) {
+      more = false;
+      error = std::current_exception();
+    }
+    const std::lock_guard<std::mutex> lock(mutex_);
+    if (more) {
+      frame.captured = std::chrono::steady_clock::now();
+      ready_.push_back(std::move(frame));
+    } else {
+      error_ = error;
+      ended_ = true;
+    }
+    changed_.notify_all();
+  }
+}
+
+bool PrefetchSource::Next(Dataset::Frame& frame) {
+  std::unique_lock<std::mutex> lock(mutex_);
+  changed_.wait(lock, [this] { return !ready_.empty() || ended_; });
+  if (ready_.empty()) {
+    if (error_) std::rethrow_exception(std::exchange(error_, nullptr));
+    return false;
+  }
+  frame = std::move(ready_.front());
+  ready_.pop_front();
+  changed_.notify_all();
   return true;
 }
 
@@ -187,6 +251,7 @@ SequenceSummary SequenceRunner::Summary() const {
 SequenceSummary RunSequence(const SequenceOptions& options, FrameSource& source,
                             BoxSource& boxes, ResultsWriter& writer,
                             const std::function<void(const SequenceProgress&)>& on_frame) {
+  const auto start = std::chrono::steady_clock::now();
   SequenceRunner runner(options, source.rig(), boxes);
   Dataset::Frame frame;
   while (source.Next(frame)) {
@@ -194,7 +259,10 @@ SequenceSummary RunSequence(const SequenceOptions& options, FrameSource& source,
     writer.Write(result);
     if (on_frame) on_frame({runner.frames(), source.num_frames(), frame.error, &frame, &result});
   }
-  return runner.Summary();
+  SequenceSummary summary = runner.Summary();
+  summary.wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return summary;
 }
 
 }  // namespace drogue

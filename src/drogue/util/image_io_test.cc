@@ -2,9 +2,12 @@
 
 #include <unistd.h>
 
+#include <atomic>
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -107,6 +110,32 @@ TEST(ReadGrayImage, RefusesABmpHeaderClaimingMoreThanTheLimit) {
     EXPECT_EQ(std::string(e.what()),
               path + ": the header claims 9000x9000 px, more than the limit of 67108864 px");
   }
+  fs::remove(path);
+}
+
+TEST(ReadGrayImage, KeepsWhatOtherThreadsWriteToStderrDuringParallelDecodes) {
+  cv::Mat image(600, 800, CV_8UC1);
+  cv::randu(image, 0, 256);  // noise: a slow decode
+  const std::string path = Encoded("_noise.png", image);
+  constexpr int kLines = 100;
+  testing::internal::CaptureStderr();
+  std::atomic<bool> done = false;
+  std::vector<std::thread> decoders;
+  for (int t = 0; t < 2; ++t) {
+    decoders.emplace_back([&] {
+      while (!done) EXPECT_EQ(cv::norm(ReadGrayImage(path), image, cv::NORM_INF), 0);
+    });
+  }
+  std::string expected;
+  for (int i = 0; i < kLines; ++i) {
+    const std::string line = "line " + std::to_string(i) + "\n";
+    std::fputs(line.c_str(), stderr);
+    expected += line;
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  done = true;
+  for (std::thread& decoder : decoders) decoder.join();
+  EXPECT_EQ(testing::internal::GetCapturedStderr(), expected);
   fs::remove(path);
 }
 
