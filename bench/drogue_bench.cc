@@ -19,6 +19,7 @@
 #include "drogue/detect/detector.h"
 #include "drogue/eval/groundtruth_box.h"
 #include "drogue/pipeline/locator.h"
+#include "drogue/pipeline/stage_one.h"
 #include "drogue/sim/scenario_library.h"
 #include "drogue/track/resize.h"
 #include "drogue/track/tracker.h"
@@ -269,9 +270,10 @@ void BM_Locate(benchmark::State& state, const std::string& method) {
   state.SetLabel(StageLabel(located));
 }
 
-// Tracking mode, end to end: the KCF update on the reduced image, then Locate with the given
-// method on its box, with the last iteration's depth as the hint, as the sequence runner does.
-void BM_TrackingFrame(benchmark::State& state, const std::string& method) {
+// The KCF way of a tracking frame (the definition of BM_TrackingFrame before tracking by
+// measurement): the KCF update on the reduced image, then Locate with the given method on its
+// box, with the last iteration's depth as the hint, on the fixture's frame over and over.
+void BM_KcfTrackingFrame(benchmark::State& state, const std::string& method) {
   const Fixture& f = Get();
   LocateOptions options;
   options.method = method;
@@ -294,6 +296,53 @@ void BM_TrackingFrame(benchmark::State& state, const std::string& method) {
     if (located.center.center_in_left_mm) depth_hint_mm = located.center.center_in_left_mm->z;
   }
   if (!success) state.SkipWithError("tracking or locating failed");
+}
+
+// The `sequence` scenario (30 frames, the drogue approaching from 3 m to 1.8 m while it
+// sways), rendered once (at the first BM_TrackingFrame, outside its timing) and held in memory.
+const std::vector<Dataset::Frame>& Sequence() {
+  static const std::vector<Dataset::Frame> frames = [] {
+    const Scenario scenario = MakeNamedScenario("sequence");
+    std::vector<Dataset::Frame> out;
+    for (int i = 0; i < static_cast<int>(scenario.frames.size()); ++i) {
+      const StereoFrame rendered = RenderScenarioFrame(scenario, i);
+      out.push_back({i, rendered.left, rendered.right, "", {}, {}});
+    }
+    return out;
+  }();
+  return frames;
+}
+
+// Tracking mode, end to end, as the sequence runner does it: one iteration is
+// StageOne::Locate (prediction, KCF when it is not confirmed, detection when that fails
+// too) on the next frame of the `sequence` scenario, frames 1..29 in turn. Before frame 1
+// (outside the timing) a new StageOne detects the drogue in frame 0. Counters: the share
+// of frames whose prediction was confirmed (no KCF), and of lost frames.
+void BM_TrackingFrame(benchmark::State& state, const std::string& method) {
+  const std::vector<Dataset::Frame>& frames = Sequence();
+  LocateOptions options;
+  options.method = method;
+  const Locator locator(options, MakeNamedScenario("sequence").rig);
+  std::unique_ptr<StageOne> stage_one;
+  std::size_t next = frames.size();
+  double predicted = 0, lost = 0, total = 0;
+  for (auto _ : state) {
+    if (next == frames.size()) {
+      state.PauseTiming();
+      stage_one = std::make_unique<StageOne>(StageOneOptions{});
+      stage_one->Locate(locator, frames[0]);
+      next = 1;
+      state.ResumeTiming();
+    }
+    const LocatedFrame located = stage_one->Locate(locator, frames[next++]);
+    bool fallback = located.detector_ran;
+    for (const auto& entry : located.stage_one_ms) fallback |= entry.first == "retry";
+    predicted += !fallback;
+    lost += !(located.located && located.located->success);
+    ++total;
+  }
+  state.counters["predicted"] = predicted / total;
+  state.counters["lost"] = lost / total;
 }
 
 cv::Ptr<cv::StereoSGBM> MakeSgbm(const Fixture& f) {
@@ -336,6 +385,9 @@ int main(int argc, char** argv) {
         ->Unit(benchmark::kMillisecond);
     benchmark::RegisterBenchmark(("BM_TrackingFrame/" + method).c_str(), drogue::BM_TrackingFrame,
                                  method)
+        ->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark(("BM_KcfTrackingFrame/" + method).c_str(),
+                                 drogue::BM_KcfTrackingFrame, method)
         ->Unit(benchmark::kMillisecond);
   }
   benchmark::Initialize(&argc, argv);

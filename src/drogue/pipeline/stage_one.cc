@@ -25,13 +25,14 @@ double TotalMs(const LocateResult& located) {
 void StageOneOptions::Check() const {
   detector.Check();
   tracker.Check();
+  prediction.Check();
   CheckInput(weak_min_confidence >= 0 && weak_min_confidence <= 1,
              "StageOneOptions.weak_min_confidence must be in [0, 1]");
   CheckInput(max_candidates >= 1, "StageOneOptions.max_candidates must be >= 1");
 }
 
 StageOne::StageOne(const StageOneOptions& options)
-    : options_(options), tracker_(options.tracker) {
+    : options_(options), tracker_(options.tracker), predictor_(options.prediction) {
   options.Check();
   detector_ = CreateDetector(ScanOptions(options));
 }
@@ -86,33 +87,77 @@ std::string StageOne::Found(const cv::Mat& left_gray_full, const cv::Rect2d& box
   return corrected.accepted ? "" : "track: " + corrected.message;
 }
 
+std::optional<MotionPrediction> StageOne::Predict(cv::Size image_size) const {
+  if (!options_.predict || !tracker_.tracking()) return std::nullopt;
+  std::optional<MotionPrediction> predicted = predictor_.Predict();
+  // As much of the box inside the image as the tracker requires of its own.
+  if (predicted) {
+    const cv::Rect2d& box = predicted->box_full_px;
+    const cv::Rect2d image(0, 0, image_size.width, image_size.height);
+    if ((box & image).area() < options_.tracker.min_inside_fraction * box.area()) predicted.reset();
+  }
+  return predicted;
+}
+
+bool StageOne::Confirms(const MotionPrediction& prediction, const LocateResult& located) const {
+  return located.success &&
+         predictor_.Confirms(prediction, located.center.center_px, located.center.outline_box_px);
+}
+
 LocatedFrame StageOne::Locate(const Locator& locator, const Dataset::Frame& frame) {
   LocatedFrame out;
   auto note = [&](const std::string& part) {
     if (!part.empty()) out.message += (out.message.empty() ? "" : "; ") + part;
   };
   double retry_ms = 0;
-  auto finish = [&]() {
+  // `box`: the box stages 2-3 found the drogue in (none: lost). A measured outline starts
+  // the predictor's history; while it has one, frames without an outline continue it with
+  // `box`.
+  auto finish = [&](const std::optional<cv::Rect2d>& box) {
     if (retry_ms > 0) out.stage_one_ms.emplace_back("retry", retry_ms);
     depth_hint_mm_.reset();
-    if (out.located && out.located->success && out.located->center.center_in_left_mm) {
-      depth_hint_mm_ = out.located->center.center_in_left_mm->z;
+    const CenterResult* center =
+        box && out.located->success && out.located->center.center_in_left_mm
+            ? &out.located->center
+            : nullptr;
+    if (center) depth_hint_mm_ = center->center_in_left_mm->z;
+    if (center && tracker_.tracking() && (center->outline_box_px || predictor_.HasHistory())) {
+      predictor_.Measure({center->outline_box_px.value_or(*box), center->center_px,
+                          *depth_hint_mm_});
+    } else {
+      predictor_.Reset();
     }
     return std::move(out);
   };
+  std::optional<LocateResult>& located = out.located;
+  if (const std::optional<MotionPrediction> predicted = Predict(frame.left.size())) {
+    located = locator.Locate(frame.left, frame.right, predicted->box_full_px, predicted->depth_mm);
+    if (Confirms(*predicted, *located)) {
+      // The drogue's box: its outline's, or the predicted one moved with the center point.
+      const cv::Rect2d box = located->center.outline_box_px.value_or(
+          predicted->box_full_px + (located->center.center_px - predicted->center_px));
+      Timer timer;
+      const CorrectResult followed = tracker_.Follow(frame.left, box);
+      out.stage_one_ms.emplace_back("track", timer.ElapsedMs());
+      note(followed.accepted ? "" : "track: " + followed.message);
+      return finish(box);
+    }
+    retry_ms += TotalMs(*located);
+    located.reset();
+  }
   const TrackStep tracked = Track(frame.left);
   if (tracked.ms > 0) out.stage_one_ms.emplace_back("track", tracked.ms);
   note(tracked.message);
-  std::optional<LocateResult>& located = out.located;
   if (tracked.box_full_px) {
     located = locator.Locate(frame.left, frame.right, *tracked.box_full_px, depth_hint_mm_);
     if (located->success) {
       note(Found(frame.left, *tracked.box_full_px, located->center.outline_box_px));
-      return finish();
+      return finish(tracked.box_full_px);
     }
     Lost();
     note("tracked box: " + located->message);
   }
+  predictor_.Reset();  // a detection starts a new track
   const DetectStep detected = Detect(frame.left);
   out.detector_ran = true;
   out.stage_one_ms.emplace_back("detect", detected.ms);
@@ -122,7 +167,7 @@ LocatedFrame StageOne::Locate(const Locator& locator, const Dataset::Frame& fram
     located = locator.Locate(frame.left, frame.right, candidate.box_full_px);
     if (Verifies(candidate, located->success, located->center.confidence)) {
       note(Found(frame.left, candidate.box_full_px, located->center.outline_box_px));
-      return finish();
+      return finish(candidate.box_full_px);
     }
     if (located->success) {  // a weak candidate that stages 2-3 are not sure enough of
       located->success = false;
@@ -131,7 +176,7 @@ LocatedFrame StageOne::Locate(const Locator& locator, const Dataset::Frame& fram
                          cv::format("%.2f", located->center.confidence);
     }
   }
-  return finish();
+  return finish(std::nullopt);
 }
 
 }  // namespace drogue

@@ -11,6 +11,15 @@
 // outline measured by stages 2-3 (where the method measures it) corrects the tracker's
 // box, so that the box follows the drogue's scale. A frame with no verified drogue is
 // "lost", never a guess.
+//
+// Tracking by measurement (track/motion_predictor.h): once the method has measured the
+// drogue's outline, the boxes, center points and depths of the last two frames predict this
+// frame's box, center and depth hint. Stages 2-3 run on the predicted box first; when they
+// find the drogue where predicted, KCF does not run: the tracker takes the measured outline
+// box, or the predicted box moved with the measured center (DrogueTracker::Follow).
+// Otherwise the frame goes the KCF way as before (the predicted attempt is timed as
+// "retry"): the tracked box, then detection. Methods that measure no outline (box, ellipse,
+// the paper family) never predict.
 #pragma once
 
 #include <memory>
@@ -24,6 +33,7 @@
 #include "drogue/detect/detector.h"
 #include "drogue/pipeline/box_source.h"
 #include "drogue/pipeline/locator.h"
+#include "drogue/track/motion_predictor.h"
 #include "drogue/track/tracker.h"
 
 namespace drogue {
@@ -31,6 +41,8 @@ namespace drogue {
 struct StageOneOptions {
   DetectorOptions detector;          // its score_threshold makes a candidate strong
   TrackerOptions tracker;
+  bool predict = true;               // tracking by measurement (see above)
+  MotionPredictorOptions prediction;
   double weak_score_threshold = 8;   // lowest boosted score of a candidate
   double weak_min_confidence = 0.6;  // stages 2-3 confidence a weak candidate needs, [0, 1]
   int max_candidates = 3;            // candidates verified per frame at most, count
@@ -62,15 +74,22 @@ class StageOne : public BoxSource {
   // Throws InputError naming the field for bad options, or for an unreadable model.
   explicit StageOne(const StageOneOptions& options);
 
-  // The frame's drogue: the tracked box first, with the last frame's center depth as the
-  // hint that narrows the right ROI (LocateOptions::depth_hint_tolerance); when stages 2-3
-  // find no drogue in it, or nothing is tracked, the detector's candidates in turn (no
-  // hint) until one is verified. Attempts of stages 2-3 other than the one returned are
-  // timed as "retry".
+  // The frame's drogue: the predicted box first (with the predicted depth as the hint),
+  // then the tracked box, with the last frame's center depth as the hint that narrows the
+  // right ROI (LocateOptions::depth_hint_tolerance); when stages 2-3 find no drogue in it,
+  // or nothing is tracked, the detector's candidates in turn (no hint) until one is
+  // verified. Attempts of stages 2-3 other than the one returned are timed as "retry".
   LocatedFrame Locate(const Locator& locator, const Dataset::Frame& frame) override;
 
   // The parts of Locate.
   bool tracking() const { return tracker_.tracking(); }
+  // This frame's box and depth hint predicted from the last frames' measurements; none when
+  // not tracking, without measurements, with prediction off, or when less of the box than
+  // the tracker's min_inside_fraction is inside an image of `image_size`.
+  std::optional<MotionPrediction> Predict(cv::Size image_size) const;
+  // Whether stages 2-3's result on the predicted box confirms the prediction: the drogue
+  // found where predicted, its outline (when measured) of the predicted size.
+  bool Confirms(const MotionPrediction& prediction, const LocateResult& located) const;
   // Tracks the drogue into this frame (8-bit gray, full resolution); no box when not tracking.
   TrackStep Track(const cv::Mat& left_gray_full);
   // The detector's candidates in this frame.
@@ -89,6 +108,7 @@ class StageOne : public BoxSource {
   StageOneOptions options_;
   std::unique_ptr<Detector> detector_;
   DrogueTracker tracker_;
+  MotionPredictor predictor_;
   std::optional<double> depth_hint_mm_;  // the last frame's center depth, while it is found
 };
 

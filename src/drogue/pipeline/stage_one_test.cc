@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "drogue/sim/renderer.h"
+#include "drogue/sim/sensor.h"
 #include "drogue/training/detector_training.h"
 #include "drogue/util/error.h"
 
@@ -13,8 +15,42 @@ constexpr double kMinIou = 0.5;                  // a box "on" the drogue
 // KCF's box is integer in the image reduced by resize_scale (<= 4): the size it keeps is
 // the measured one to within one reduced pixel per side.
 constexpr double kSizeTolerancePx = 8;
+// The prediction extrapolates measured centers (sigma_px about 0.05 px, depth about 1 mm
+// at 2 m) of a motion that is constant in 3D, nearly so in the image (perspective).
+constexpr double kPredictedDepthToleranceMm = 5;
+constexpr double kPredictedCenterTolerancePx = 1;
 
 DetectorScene Scene() { return RenderDetectorScene({}, true, true, kHeldOutSeed, 0); }
+
+// stereo-model's bound on a noisy render at 2 m (kNoisyTolerancePx of
+// center/stereo_model_test.cc).
+constexpr double kCenterTolerancePx = 0.15;
+
+struct RenderedFrame {
+  Dataset::Frame frame;
+  GroundTruthRow truth;
+};
+
+// Frame `id` of the paper's rig: the drogue facing it with its rim center at `rim_center_mm`.
+RenderedFrame Render(int id, const cv::Vec3d& rim_center_mm) {
+  const StereoFrame stereo =
+      RenderStereo(RenderOptions{}, PaperRig(), DrogueModel{}, FacingPose(rim_center_mm),
+                   MakeBackground(BackgroundOptions{}));
+  EXPECT_TRUE(stereo.ground_truth && stereo.inside_images);
+  RenderedFrame out;
+  out.frame.id = id;
+  out.frame.left = ApplySensor(SensorOptions{}, stereo.left_radiance, Camera::kLeft, 3, id);
+  out.frame.right = ApplySensor(SensorOptions{}, stereo.right_radiance, Camera::kRight, 3, id);
+  out.truth = *stereo.ground_truth;
+  return out;
+}
+
+bool HasStage(const LocatedFrame& located, const std::string& stage) {
+  for (const auto& entry : located.stage_one_ms) {
+    if (entry.first == stage) return true;
+  }
+  return false;
+}
 
 TEST(StageOne, DetectsVerifiesAndTracksARenderedDrogue) {
   const DetectorScene scene = Scene();
@@ -51,6 +87,48 @@ TEST(StageOne, TakesTheMeasuredOutlineAsTheTrackedSize) {
   ASSERT_TRUE(tracked.box_full_px) << tracked.message;
   EXPECT_NEAR(tracked.box_full_px->width, truth.width, kSizeTolerancePx);
   EXPECT_NEAR(tracked.box_full_px->height, truth.height, kSizeTolerancePx);
+}
+
+TEST(StageOne, FollowsAConstantMotionByPredictionAndFallsBackToKcfAndDetection) {
+  // The drogue moves 25 mm right and 10 mm nearer a frame (about 35 px in the image), then
+  // jumps 300 mm up in frame 3, beyond the prediction and KCF's search window (frame 2
+  // predicts frame 3 as if it had gone on).
+  const std::vector<RenderedFrame> frames = {Render(0, {-60, 0, 2030}), Render(1, {-35, 0, 2020}),
+                                             Render(2, {-10, 0, 2010}), Render(3, {15, -300, 2000})};
+  const Locator locator(LocateOptions{}, PaperRig());
+  StageOne stage_one({});
+  std::vector<LocatedFrame> located;
+  for (const RenderedFrame& f : frames) {
+    located.push_back(stage_one.Locate(locator, f.frame));
+    ASSERT_TRUE(located.back().located && located.back().located->success)
+        << "frame " << f.frame.id << ": " << located.back().message;
+    const CenterResult& center = located.back().located->center;
+    EXPECT_NEAR(center.center_px.x, f.truth.center_px.x, kCenterTolerancePx) << f.frame.id;
+    EXPECT_NEAR(center.center_px.y, f.truth.center_px.y, kCenterTolerancePx) << f.frame.id;
+    // The next frame's prediction: none after one frame (no velocity yet), then the
+    // measured motion continued.
+    const std::optional<MotionPrediction> predicted = stage_one.Predict(f.frame.left.size());
+    EXPECT_EQ(static_cast<bool>(predicted), f.frame.id == 1 || f.frame.id == 2) << f.frame.id;
+    if (f.frame.id == 1 || f.frame.id == 2) {
+      const cv::Point2d next =
+          2 * f.truth.center_px - frames[f.frame.id - 1].truth.center_px;  // the motion continued
+      EXPECT_NEAR(predicted->center_px.x, next.x, kPredictedCenterTolerancePx) << f.frame.id;
+      EXPECT_NEAR(predicted->center_px.y, next.y, kPredictedCenterTolerancePx) << f.frame.id;
+      EXPECT_NEAR(predicted->depth_mm, f.truth.center_in_left_mm.z - 10, kPredictedDepthToleranceMm);
+    }
+  }
+  // Frame 0 detects. Frame 1: no prediction yet, KCF tracks. Frame 2: the prediction is
+  // confirmed, no KCF. Frame 3: neither the prediction nor KCF holds (the attempt on the
+  // predicted box is a retry), detection finds the drogue again.
+  EXPECT_TRUE(located[0].detector_ran);
+  EXPECT_FALSE(HasStage(located[0], "track"));
+  EXPECT_FALSE(HasStage(located[1], "retry"));
+  EXPECT_TRUE(HasStage(located[1], "track"));
+  EXPECT_FALSE(located[1].detector_ran);
+  EXPECT_FALSE(HasStage(located[2], "retry"));
+  EXPECT_FALSE(located[2].detector_ran);
+  EXPECT_TRUE(HasStage(located[3], "retry"));
+  EXPECT_TRUE(located[3].detector_ran);
 }
 
 TEST(StageOne, WeakCandidatesNeedAConfidentConfirmation) {

@@ -69,11 +69,11 @@ std::string DrogueTracker::BoxProblem(const cv::Rect2d& box) const {
   if (!(box.width >= options_.min_box_side_px && box.height >= options_.min_box_side_px)) {
     return "box smaller than min_box_side_px";
   }
-  if (box.width > options_.max_box_fraction * last_full_.cols ||
-      box.height > options_.max_box_fraction * last_full_.rows) {
+  if (box.width > options_.max_box_fraction * image_size_.width ||
+      box.height > options_.max_box_fraction * image_size_.height) {
     return "box larger than max_box_fraction of the image";
   }
-  if (InsideFraction(box, last_full_.size()) < options_.min_inside_fraction) {
+  if (InsideFraction(box, image_size_) < options_.min_inside_fraction) {
     return "box not inside the image";
   }
   return "";
@@ -89,9 +89,12 @@ cv::Mat DrogueTracker::Patch(const cv::Rect2d& box_full_px) const {
   return patch;
 }
 
+int DrogueTracker::ScaleFor(const cv::Rect2d& box_full_px) const {
+  return options_.resize_scale > 0 ? options_.resize_scale : ResizeScale(box_full_px.width);
+}
+
 void DrogueTracker::Restart() {
-  const int scale =
-      options_.resize_scale > 0 ? options_.resize_scale : ResizeScale(box_full_px_.width);
+  const int scale = ScaleFor(box_full_px_);
   if (scale != resize_scale_ || last_reduced_.empty()) {
     resize_scale_ = scale;
     last_reduced_ = ReduceImage(last_full_, resize_scale_);
@@ -119,12 +122,14 @@ void DrogueTracker::Restart() {
   kcf_->update(last_reduced_, trained_box);
   template_ = Patch(box_full_px_);
   tracking_ = true;
+  kcf_stale_ = false;
 }
 
 void DrogueTracker::Init(const cv::Mat& left_gray_full, const cv::Rect2d& box_full_px) {
   CheckInput(!left_gray_full.empty() && left_gray_full.type() == CV_8UC1,
              "DrogueTracker::Init: the image must be a non-empty 8-bit gray image");
   left_gray_full.copyTo(last_full_);
+  image_size_ = left_gray_full.size();
   const std::string problem = BoxProblem(box_full_px);
   CheckInput(problem.empty(), "DrogueTracker::Init: " + problem);
   box_full_px_ = box_full_px;
@@ -139,8 +144,9 @@ TrackResult DrogueTracker::Update(const cv::Mat& left_gray_full) {
     result.message = "not tracking";
     return result;
   }
-  CheckInput(left_gray_full.type() == CV_8UC1 && left_gray_full.size() == last_full_.size(),
+  CheckInput(left_gray_full.type() == CV_8UC1 && left_gray_full.size() == image_size_,
              "DrogueTracker::Update: the image must be 8-bit gray of the Init image's size");
+  if (kcf_stale_) Restart();  // on the frame and box of the last Follow
   left_gray_full.copyTo(last_full_);
   last_reduced_ = ReduceImage(last_full_, resize_scale_);
   tracking_ = false;  // until every check has passed
@@ -160,7 +166,7 @@ TrackResult DrogueTracker::Update(const cv::Mat& left_gray_full) {
     result.message = "box jumped by more than max_motion_fraction";
     return result;
   }
-  if (InsideFraction(result.box_full_px, last_full_.size()) < options_.min_inside_fraction) {
+  if (InsideFraction(result.box_full_px, image_size_) < options_.min_inside_fraction) {
     result.message = "box left the image";
     return result;
   }
@@ -194,8 +200,7 @@ CorrectResult DrogueTracker::Correct(const cv::Rect2d& measured_box_full_px) {
   }
   const double center_move_px =
       cv::norm(Center(measured_box_full_px) - Center(box_full_px_));
-  const int scale = options_.resize_scale > 0 ? options_.resize_scale
-                                              : ResizeScale(measured_box_full_px.width);
+  const int scale = ScaleFor(measured_box_full_px);
   box_full_px_ = measured_box_full_px;
   result.accepted = true;
   result.message = "ok";
@@ -206,6 +211,26 @@ CorrectResult DrogueTracker::Correct(const cv::Rect2d& measured_box_full_px) {
   } else {
     template_ = Patch(box_full_px_);
   }
+  return result;
+}
+
+CorrectResult DrogueTracker::Follow(const cv::Mat& left_gray_full,
+                                    const cv::Rect2d& measured_box_full_px) {
+  CorrectResult result;
+  if (!tracking_) {
+    result.message = "not tracking";
+    return result;
+  }
+  CheckInput(left_gray_full.type() == CV_8UC1 && left_gray_full.size() == image_size_,
+             "DrogueTracker::Follow: the image must be 8-bit gray of the Init image's size");
+  result.message = BoxProblem(measured_box_full_px);
+  if (!result.message.empty()) return result;
+  box_full_px_ = measured_box_full_px;
+  resize_scale_ = ScaleFor(box_full_px_);
+  last_reduced_ = ReduceImage(left_gray_full, resize_scale_);
+  kcf_stale_ = true;
+  result.accepted = true;
+  result.message = "ok";
   return result;
 }
 

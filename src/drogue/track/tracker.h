@@ -14,6 +14,9 @@
 //   it refreshes the template, and re-initializes KCF on the measured box when its size
 //   changed by more than reinit_size_change or its center moved by more than
 //   reinit_center_px (or eq. 1 now gives another scale), so that the box follows scale;
+// - accepts a box measured without an Update (Follow, tracking by measurement,
+//   track/motion_predictor.h): KCF is re-initialized on it, in its frame, only when the next
+//   Update runs, so that frames the prediction covers cost no KCF at all;
 // - MarkLost() lets the caller stop tracking (then detect again and Init).
 // All boxes are in full-resolution pixels (cv::Rect2d, x/y = left/top edge indices).
 #pragma once
@@ -85,6 +88,11 @@ class DrogueTracker {
   // inside the image, or changed size by more than max_size_change.
   CorrectResult Correct(const cv::Rect2d& measured_box_full_px);
 
+  // The drogue's box measured in this frame without an Update: the box and this frame (reduced)
+  // replace the tracker's; KCF restarts on them at the next Update. Rejected, the tracker
+  // unchanged, when not tracking or the box is too small, too large or not inside the image.
+  CorrectResult Follow(const cv::Mat& left_gray_full, const cv::Rect2d& measured_box_full_px);
+
   // Stops tracking; Update fails until the next Init.
   void MarkLost() { tracking_ = false; }
 
@@ -95,7 +103,10 @@ class DrogueTracker {
  private:
   // Why the box is not acceptable for Init/Correct in the current image, or "" if it is.
   std::string BoxProblem(const cv::Rect2d& box_full_px) const;
-  // (Re)starts KCF and the template on box_full_px_ in last_full_.
+  // The resize scale KCF runs at for a box: fixed, or eq. 1 on its width.
+  int ScaleFor(const cv::Rect2d& box_full_px) const;
+  // (Re)starts KCF and the template on box_full_px_ in last_reduced_ (reduced again from
+  // last_full_ when the scale changes).
   void Restart();
   // The patch of last_reduced_ under `box_full_px`, resized to the template size.
   cv::Mat Patch(const cv::Rect2d& box_full_px) const;
@@ -103,9 +114,11 @@ class DrogueTracker {
   TrackerOptions options_;
   cv::Ptr<cv::TrackerKCF> kcf_;
   bool tracking_ = false;
+  bool kcf_stale_ = false;      // Follow moved the box: KCF restarts at the next Update
+  cv::Size image_size_;
   int resize_scale_ = 0;
-  cv::Mat last_full_;           // copy of the last frame, for a re-initialization
-  cv::Mat last_reduced_;        // last_full_ reduced by resize_scale_
+  cv::Mat last_full_;           // copy of the last Init/Update frame, for a re-initialization
+  cv::Mat last_reduced_;        // the last frame reduced by resize_scale_
   cv::Rect2d box_full_px_;
   cv::Rect kcf_box_reduced_px_; // KCF's own (integer) box at the last step
   cv::Mat template_;            // patch under the box at the last Init/Correct
