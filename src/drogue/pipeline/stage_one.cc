@@ -100,7 +100,7 @@ std::optional<MotionPrediction> StageOne::Predict(cv::Size image_size) const {
 }
 
 bool StageOne::Confirms(const MotionPrediction& prediction, const LocateResult& located) const {
-  return located.success &&
+  return located.success && located.center.outline_box_px &&
          predictor_.Confirms(prediction, located.center.center_px, located.center.outline_box_px);
 }
 
@@ -111,8 +111,8 @@ LocatedFrame StageOne::Locate(const Locator& locator, const Dataset::Frame& fram
   };
   double retry_ms = 0;
   // `box`: the box stages 2-3 found the drogue in (none: lost). A measured outline starts
-  // the predictor's history; while it has one, frames without an outline continue it with
-  // `box`.
+  // the predictor's history; while it has one, frames without an outline (found the KCF
+  // way) continue it with `box`.
   auto finish = [&](const std::optional<cv::Rect2d>& box) {
     if (retry_ms > 0) out.stage_one_ms.emplace_back("retry", retry_ms);
     depth_hint_mm_.reset();
@@ -133,9 +133,7 @@ LocatedFrame StageOne::Locate(const Locator& locator, const Dataset::Frame& fram
   if (const std::optional<MotionPrediction> predicted = Predict(frame.left.size())) {
     located = locator.Locate(frame.left, frame.right, predicted->box_full_px, predicted->depth_mm);
     if (Confirms(*predicted, *located)) {
-      // The drogue's box: its outline's, or the predicted one moved with the center point.
-      const cv::Rect2d box = located->center.outline_box_px.value_or(
-          predicted->box_full_px + (located->center.center_px - predicted->center_px));
+      const cv::Rect2d box = *located->center.outline_box_px;
       Timer timer;
       const CorrectResult followed = tracker_.Follow(frame.left, box);
       out.stage_one_ms.emplace_back("track", timer.ElapsedMs());

@@ -15,11 +15,12 @@
 // Tracking by measurement (track/motion_predictor.h): once the method has measured the
 // drogue's outline, the boxes, center points and depths of the last two frames predict this
 // frame's box, center and depth hint. Stages 2-3 run on the predicted box first; when they
-// find the drogue where predicted, KCF does not run: the tracker takes the measured outline
-// box, or the predicted box moved with the measured center (DrogueTracker::Follow).
-// Otherwise the frame goes the KCF way as before (the predicted attempt is timed as
-// "retry"): the tracked box, then detection. Methods that measure no outline (box, ellipse,
-// the paper family) never predict.
+// find the drogue where predicted and measure its outline at the predicted size, KCF does
+// not run: the tracker takes the measured outline box (DrogueTracker::Follow). Otherwise
+// the frame goes the KCF way as before (the predicted attempt is timed as "retry"): the
+// tracked box, then detection. (Without the outline the box cannot follow the drogue: the
+// hole's image moves against the outline's as the attitude changes.) Methods that measure
+// no outline (box, ellipse, the paper family) never predict.
 #pragma once
 
 #include <memory>
@@ -88,7 +89,7 @@ class StageOne : public BoxSource {
   // the tracker's min_inside_fraction is inside an image of `image_size`.
   std::optional<MotionPrediction> Predict(cv::Size image_size) const;
   // Whether stages 2-3's result on the predicted box confirms the prediction: the drogue
-  // found where predicted, its outline (when measured) of the predicted size.
+  // found where predicted, its outline measured at the predicted size.
   bool Confirms(const MotionPrediction& prediction, const LocateResult& located) const;
   // Tracks the drogue into this frame (8-bit gray, full resolution); no box when not tracking.
   TrackStep Track(const cv::Mat& left_gray_full);

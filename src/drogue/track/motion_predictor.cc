@@ -33,12 +33,14 @@ std::optional<MotionPrediction> MotionPredictor::Predict() const {
   const cv::Rect2d& a = before_last_->box_full_px;
   const cv::Rect2d& b = last_->box_full_px;
   MotionPrediction next;
-  next.box_full_px = cv::Rect2d(2 * b.x - a.x, 2 * b.y - a.y, 2 * b.width - a.width,
-                                2 * b.height - a.height);
   next.center_px = 2 * last_->center_px - before_last_->center_px;
   next.depth_mm = 2 * last_->depth_mm - before_last_->depth_mm;
-  if (!(next.box_full_px.width > 0 && next.box_full_px.height > 0 && next.depth_mm > 0))
-    return std::nullopt;
+  if (!(next.depth_mm > 0)) return std::nullopt;
+  const double scale = last_->depth_mm / next.depth_mm;
+  const cv::Point2d box_center = 2 * (b.tl() + b.br()) / 2 - (a.tl() + a.br()) / 2;
+  next.box_full_px = cv::Rect2d(box_center.x - scale * b.width / 2,
+                                box_center.y - scale * b.height / 2, scale * b.width,
+                                scale * b.height);
   return next;
 }
 

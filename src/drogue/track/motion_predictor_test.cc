@@ -28,32 +28,35 @@ TEST(MotionPredictor, PredictsOnlyFromTwoMeasurementsSinceTheLastReset) {
   EXPECT_FALSE(predictor.Predict());
 }
 
-TEST(MotionPredictor, ExtrapolatesAConstantMotionOfBoxAndDepth) {
-  // A drogue approaching: each frame the box's center moves (+7.5, -3) px and the box grows
-  // by 4 px, the center point (off the box's by parallax) moves (+8, -3.5) px, the depth
-  // shrinks by 20 mm. Measured in frames 0..3; frame 4 is predicted.
+TEST(MotionPredictor, ExtrapolatesAConstantMotionAndScalesTheBoxWithTheDepth) {
+  // A drogue approaching: each frame the box's center moves (+7.5, -3) px, the center point
+  // (off the box's by parallax) (+8, -3.5) px, the depth shrinks by 20 mm and the box's
+  // side is 500 px at 2000 mm, inversely proportional. Measured in frames 0..3; frame 4
+  // is predicted.
   MotionPredictor predictor({});
+  const auto side = [](double depth_mm) { return 500 * 2000 / depth_mm; };
   for (int i = 0; i < 4; ++i) {
-    const double side = 250 + 4.0 * i;
-    predictor.Measure({{300 + 7.5 * i - side / 2, 400 - 3.0 * i - side / 2, side, side},
+    const double depth_mm = 2400 - 20.0 * i;
+    predictor.Measure({{300 + 7.5 * i - side(depth_mm) / 2, 400 - 3.0 * i - side(depth_mm) / 2,
+                        side(depth_mm), side(depth_mm)},
                        {310 + 8.0 * i, 395 - 3.5 * i},
-                       2400 - 20.0 * i});
+                       depth_mm});
   }
   const std::optional<MotionPrediction> p = predictor.Predict();
   ASSERT_TRUE(p);
-  EXPECT_NEAR(p->box_full_px.x, 300 + 7.5 * 4 - 266 / 2.0, kTolerance);
-  EXPECT_NEAR(p->box_full_px.y, 400 - 3.0 * 4 - 266 / 2.0, kTolerance);
-  EXPECT_NEAR(p->box_full_px.width, 266, kTolerance);
-  EXPECT_NEAR(p->box_full_px.height, 266, kTolerance);
+  EXPECT_NEAR(p->depth_mm, 2320, kTolerance);
+  EXPECT_NEAR(p->box_full_px.width, side(2320), kTolerance);
+  EXPECT_NEAR(p->box_full_px.height, side(2320), kTolerance);
+  EXPECT_NEAR(p->box_full_px.x, 330 - side(2320) / 2, kTolerance);
+  EXPECT_NEAR(p->box_full_px.y, 388 - side(2320) / 2, kTolerance);
   EXPECT_NEAR(p->center_px.x, 342, kTolerance);
   EXPECT_NEAR(p->center_px.y, 381, kTolerance);
-  EXPECT_NEAR(p->depth_mm, 2320, kTolerance);
 }
 
-TEST(MotionPredictor, PredictsNothingWhenTheExtrapolationDegenerates) {
+TEST(MotionPredictor, PredictsNothingBehindTheCamera) {
   MotionPredictor predictor({});
   predictor.Measure({{0, 0, 40, 40}, {20, 20}, 300});
-  predictor.Measure({{0, 0, 20, 20}, {10, 10}, 100});  // would shrink to 0 px and -100 mm
+  predictor.Measure({{0, 0, 80, 80}, {40, 40}, 150});  // would be at 0 mm
   EXPECT_FALSE(predictor.Predict());
 }
 
