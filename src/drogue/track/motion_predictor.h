@@ -1,11 +1,15 @@
-// Tracking by measurement (beyond the paper's stage 1): the drogue's box, center point and
-// depth measured by stages 2-3 in the last two frames predict the next frame's, at
-// constant velocity (of the box's center and the center point in the image, and of the
-// depth); the box's size scales with the inverse depth (a pinhole image). When stages 2-3 find the drogue in the predicted box where the prediction said,
-// the prediction is confirmed and KCF need not run that frame (pipeline/stage_one.h).
-// Boxes and points are in raw left full-resolution pixels, as in track/tracker.h.
+// Tracking by measurement (beyond the paper's stage 1): the drogue's center point and depth
+// measured by stages 2-3 in the last three frames predict the next frame's at constant
+// acceleration (two frames: constant velocity); the box is the last measured one moved
+// with the center point and scaled by the inverse depth (a pinhole image). The center point
+// (the hole's, sigma a few hundredths of a pixel) is far better measured than the box, so
+// it carries the motion. When stages 2-3 find the drogue in the predicted box where the
+// prediction said, the prediction is confirmed and KCF need not run that frame
+// (pipeline/stage_one.h). Boxes and points are in raw left full-resolution pixels, as in
+// track/tracker.h.
 #pragma once
 
+#include <deque>
 #include <optional>
 
 #include <opencv2/core.hpp>
@@ -14,10 +18,13 @@ namespace drogue {
 
 struct MotionPredictorOptions {
   // A measurement confirms a prediction when its center point is at most this far from the
-  // predicted one, fraction of the predicted box's larger side ...
+  // predicted one, fraction of the predicted box's larger side (an ROI placed a few percent
+  // off biases the outline fit of stereo-model, and the biased box would confirm itself) ...
   double max_center_error_fraction = 0.01;
-  // ... and its box (when one is measured) differs from the predicted one in width and
-  // height by at most this, relative.
+  // ... and its box (when measured) has its center at most this far from the predicted
+  // box's, same unit (the outline box is noisier than the center point) ...
+  double max_box_error_fraction = 0.03;
+  // ... and differs from the predicted box in width and height by at most this, relative.
   double max_size_error = 0.05;
 
   void Check() const;
@@ -40,10 +47,9 @@ class MotionPredictor {
   // A frame without a measurement: the next prediction needs new ones.
   void Reset();
   // Whether there is a measurement since the last Reset.
-  bool HasHistory() const { return last_.has_value(); }
-  // The next frame's box, center and depth: the last measurement moved by its change since
-  // the one before, the box's size by the ratio of the last to the predicted depth; none
-  // without two measurements (no velocity yet), or when the predicted depth is not positive.
+  bool HasHistory() const { return !history_.empty(); }
+  // The next frame's box, center and depth (see above); none without two measurements since
+  // the last Reset (no velocity yet), or when the predicted depth is not positive.
   std::optional<MotionPrediction> Predict() const;
   // Whether a measured center point and (when measured) box confirm `prediction` (the
   // options' tolerances).
@@ -52,7 +58,7 @@ class MotionPredictor {
 
  private:
   MotionPredictorOptions options_;
-  std::optional<MotionPrediction> last_, before_last_;
+  std::deque<MotionPrediction> history_;  // the last three measurements, oldest first
 };
 
 }  // namespace drogue

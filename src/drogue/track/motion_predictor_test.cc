@@ -9,7 +9,7 @@
 namespace drogue {
 namespace {
 
-constexpr double kTolerance = 1e-9;  // px and mm: the prediction is exact for constant velocity
+constexpr double kTolerance = 1e-9;  // px and mm: the prediction is exact for such motions
 
 TEST(MotionPredictor, PredictsOnlyFromTwoMeasurementsSinceTheLastReset) {
   MotionPredictor predictor({});
@@ -28,29 +28,44 @@ TEST(MotionPredictor, PredictsOnlyFromTwoMeasurementsSinceTheLastReset) {
   EXPECT_FALSE(predictor.Predict());
 }
 
-TEST(MotionPredictor, ExtrapolatesAConstantMotionAndScalesTheBoxWithTheDepth) {
-  // A drogue approaching: each frame the box's center moves (+7.5, -3) px, the center point
-  // (off the box's by parallax) (+8, -3.5) px, the depth shrinks by 20 mm and the box's
-  // side is 500 px at 2000 mm, inversely proportional. Measured in frames 0..3; frame 4
-  // is predicted.
+// Frame i of a drogue moving in the image at constant acceleration, its box 500 px wide at
+// 2000 mm (inversely proportional to the depth) and centered 20 px left of the center point
+// (the parallax of the hole behind the rim).
+MotionPrediction Accelerating(int i) {
+  const cv::Point2d center(310 + 8.0 * i + 0.5 * i * i, 395 - 3.5 * i - 0.25 * i * i);
+  const double depth_mm = 2400 - 20.0 * i + 1.0 * i * i;
+  const double side = 500 * 2000 / depth_mm;
+  return {{center.x - 20 - side / 2, center.y - side / 2, side, side}, center, depth_mm};
+}
+
+TEST(MotionPredictor, ExtrapolatesAConstantAccelerationAndScalesTheBoxWithTheDepth) {
   MotionPredictor predictor({});
-  const auto side = [](double depth_mm) { return 500 * 2000 / depth_mm; };
-  for (int i = 0; i < 4; ++i) {
-    const double depth_mm = 2400 - 20.0 * i;
-    predictor.Measure({{300 + 7.5 * i - side(depth_mm) / 2, 400 - 3.0 * i - side(depth_mm) / 2,
-                        side(depth_mm), side(depth_mm)},
-                       {310 + 8.0 * i, 395 - 3.5 * i},
-                       depth_mm});
-  }
+  for (int i = 0; i < 4; ++i) predictor.Measure(Accelerating(i));
   const std::optional<MotionPrediction> p = predictor.Predict();
   ASSERT_TRUE(p);
-  EXPECT_NEAR(p->depth_mm, 2320, kTolerance);
-  EXPECT_NEAR(p->box_full_px.width, side(2320), kTolerance);
-  EXPECT_NEAR(p->box_full_px.height, side(2320), kTolerance);
-  EXPECT_NEAR(p->box_full_px.x, 330 - side(2320) / 2, kTolerance);
-  EXPECT_NEAR(p->box_full_px.y, 388 - side(2320) / 2, kTolerance);
-  EXPECT_NEAR(p->center_px.x, 342, kTolerance);
-  EXPECT_NEAR(p->center_px.y, 381, kTolerance);
+  const MotionPrediction truth = Accelerating(4);
+  EXPECT_NEAR(p->center_px.x, truth.center_px.x, kTolerance);
+  EXPECT_NEAR(p->center_px.y, truth.center_px.y, kTolerance);
+  EXPECT_NEAR(p->depth_mm, truth.depth_mm, kTolerance);
+  EXPECT_NEAR(p->box_full_px.x, truth.box_full_px.x, kTolerance);
+  EXPECT_NEAR(p->box_full_px.y, truth.box_full_px.y, kTolerance);
+  EXPECT_NEAR(p->box_full_px.width, truth.box_full_px.width, kTolerance);
+  EXPECT_NEAR(p->box_full_px.height, truth.box_full_px.height, kTolerance);
+}
+
+TEST(MotionPredictor, ExtrapolatesAConstantVelocityFromTwoMeasurements) {
+  MotionPredictor predictor({});
+  predictor.Measure({{100, 200, 50, 50}, {125, 225}, 2000});
+  predictor.Measure({{110, 195, 50, 50}, {135, 220}, 1990});
+  const std::optional<MotionPrediction> p = predictor.Predict();
+  ASSERT_TRUE(p);
+  EXPECT_NEAR(p->center_px.x, 145, kTolerance);
+  EXPECT_NEAR(p->center_px.y, 215, kTolerance);
+  EXPECT_NEAR(p->depth_mm, 1980, kTolerance);
+  const double side = 50 * 1990 / 1980.0;
+  EXPECT_NEAR(p->box_full_px.x, 145 - side / 2, kTolerance);
+  EXPECT_NEAR(p->box_full_px.y, 215 - side / 2, kTolerance);
+  EXPECT_NEAR(p->box_full_px.width, side, kTolerance);
 }
 
 TEST(MotionPredictor, PredictsNothingBehindTheCamera) {
@@ -73,6 +88,7 @@ TEST(MotionPredictor, ConfirmsOnlyAMeasurementWithinTheTolerances) {
   EXPECT_TRUE(predictor.Confirms(p, {205, 195}, cv::Rect2d(91, 91, 218, 218)));    // 9 % larger
   EXPECT_FALSE(predictor.Confirms(p, {205, 195}, cv::Rect2d(88, 100, 224, 200)));  // 12 % wider
   EXPECT_FALSE(predictor.Confirms(p, {205, 195}, cv::Rect2d(100, 112, 200, 176))); // 12 % lower
+  EXPECT_FALSE(predictor.Confirms(p, {205, 195}, cv::Rect2d(112, 100, 200, 200)));  // 12 px
   EXPECT_FALSE(predictor.Confirms(p, {212, 203}, cv::Rect2d(100, 100, 200, 200)));
 }
 
