@@ -2,8 +2,7 @@
 
 #include <gtest/gtest.h>
 
-#include "drogue/sim/renderer.h"
-#include "drogue/sim/sensor.h"
+#include "drogue/sim/scenario.h"
 #include "drogue/training/detector_training.h"
 #include "drogue/util/error.h"
 
@@ -31,17 +30,17 @@ struct RenderedFrame {
   GroundTruthRow truth;
 };
 
-// Frame `id` of the paper's rig: the drogue facing it with its rim center at `rim_center_mm`.
-RenderedFrame Render(int id, const cv::Vec3d& rim_center_mm) {
-  const StereoFrame stereo =
-      RenderStereo(RenderOptions{}, PaperRig(), DrogueModel{}, FacingPose(rim_center_mm),
-                   MakeBackground(BackgroundOptions{}));
-  EXPECT_TRUE(stereo.ground_truth && stereo.inside_images);
-  RenderedFrame out;
-  out.frame.id = id;
-  out.frame.left = ApplySensor(SensorOptions{}, stereo.left_radiance, Camera::kLeft, 3, id);
-  out.frame.right = ApplySensor(SensorOptions{}, stereo.right_radiance, Camera::kRight, 3, id);
-  out.truth = *stereo.ground_truth;
+// The frames of the paper's rig with the drogue facing it, its rim center at each of
+// `rim_centers_mm` in turn (the simulator's default scene and sensor).
+std::vector<RenderedFrame> RenderFacing(const std::vector<cv::Vec3d>& rim_centers_mm) {
+  Scenario scenario;
+  for (const cv::Vec3d& c : rim_centers_mm) scenario.frames.push_back({FacingPose(c)});
+  std::vector<RenderedFrame> out;
+  for (int i = 0; i < static_cast<int>(rim_centers_mm.size()); ++i) {
+    const StereoFrame stereo = RenderScenarioFrame(scenario, i);
+    EXPECT_TRUE(stereo.ground_truth && stereo.inside_images);
+    out.push_back({{i, stereo.left, stereo.right, "", {}, {}}, *stereo.ground_truth});
+  }
   return out;
 }
 
@@ -93,8 +92,8 @@ TEST(StageOne, FollowsAConstantMotionByPredictionAndFallsBackToKcfAndDetection) 
   // The drogue moves 25 mm right and 10 mm nearer a frame (about 35 px in the image), then
   // jumps 300 mm up in frame 3, beyond the prediction and KCF's search window (frame 2
   // predicts frame 3 as if it had gone on).
-  const std::vector<RenderedFrame> frames = {Render(0, {-60, 0, 2030}), Render(1, {-35, 0, 2020}),
-                                             Render(2, {-10, 0, 2010}), Render(3, {15, -300, 2000})};
+  const std::vector<RenderedFrame> frames =
+      RenderFacing({{-60, 0, 2030}, {-35, 0, 2020}, {-10, 0, 2010}, {15, -300, 2000}});
   const Locator locator(LocateOptions{}, PaperRig());
   StageOne stage_one({});
   std::vector<LocatedFrame> located;
