@@ -34,7 +34,11 @@ struct RenderedFrame {
 // `rim_centers_mm` in turn (the simulator's default scene and sensor).
 std::vector<RenderedFrame> RenderFacing(const std::vector<cv::Vec3d>& rim_centers_mm) {
   Scenario scenario;
-  for (const cv::Vec3d& c : rim_centers_mm) scenario.frames.push_back({FacingPose(c)});
+  for (const cv::Vec3d& c : rim_centers_mm) {
+    ScenarioFrame frame;
+    frame.pose = FacingPose(c);
+    scenario.frames.push_back(frame);
+  }
   std::vector<RenderedFrame> out;
   for (int i = 0; i < static_cast<int>(rim_centers_mm.size()); ++i) {
     const StereoFrame stereo = RenderScenarioFrame(scenario, i);
