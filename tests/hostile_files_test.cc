@@ -138,6 +138,13 @@ TEST_F(HostileFiles, AnImageHeaderClaimingAHugeSizeIsRefusedByNameOrLostInASeque
   ExpectOneErrorLine(RunDrogue("calibrate --left '" + png + "' --right '" + right +
                                "' --board 9x6 --square 25 --out " + (dir / "c.yaml").string()),
                      png);
+  // As a scenario's background photograph.
+  const std::string scenario = (dir / "huge_background.yaml").string();
+  WriteBytes(scenario, "%YAML:1.0\nbackground: { image: " + png +
+                           " }\nposes:\n  - { position_mm: [0, 0, 2000] }\n");
+  ExpectOneErrorLine(
+      RunDrogue("render --scenario-file " + scenario + " --out " + (dir / "r").string()), png);
+  fs::remove(scenario);
   EXPECT_EQ(Entries(dir), (std::set<std::string>{"huge.png", "huge.jpg"}));
 
   // In a sequence: that frame is lost with the reason, the others are run.

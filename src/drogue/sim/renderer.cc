@@ -9,10 +9,10 @@
 #include <mutex>
 #include <optional>
 
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "drogue/util/error.h"
+#include "drogue/util/image_io.h"
 
 #ifndef DROGUE_OPENCV_SAMPLES_DIR
 #define DROGUE_OPENCV_SAMPLES_DIR "/usr/share/doc/opencv-doc/examples/data"
@@ -463,8 +463,9 @@ Background MakeBackground(const BackgroundOptions& options) {
     const std::string path = options.image.find('/') == std::string::npos
                                  ? OpenCvSamplesDir() + "/" + options.image
                                  : options.image;
-    const cv::Mat gray =
-        std::filesystem::exists(path) ? cv::imread(path, cv::IMREAD_GRAYSCALE) : cv::Mat();
+    // A missing photograph falls back to the procedural texture; one that is there must be
+    // a readable image within ReadGrayImage's limits.
+    const cv::Mat gray = std::filesystem::exists(path) ? ReadGrayImage(path) : cv::Mat();
     if (!gray.empty()) {
       gray.convertTo(background.texture, CV_32F, options.brightness);
       background.message = "background " + path;
