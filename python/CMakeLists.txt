@@ -14,6 +14,18 @@ drogue_record_includes(drogue_python OWN python)
 if(DROGUE_BUILD_TESTS)
   add_test(NAME python/bindings
     COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests)
-  set_tests_properties(python/bindings PROPERTIES
-    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;DROGUE_EXE=$<TARGET_FILE:drogue>")
+  set(python_environment
+    "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;DROGUE_EXE=$<TARGET_FILE:drogue>")
+  if(DROGUE_SANITIZE)
+    # The interpreter is not sanitized: the ASan runtime must be loaded first, with the C++
+    # runtime (ASan intercepts its exceptions at start-up), and the interpreter's own
+    # allocations alive at exit are not our leaks.
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so
+      OUTPUT_VARIABLE asan_runtime OUTPUT_STRIP_TRAILING_WHITESPACE)
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libstdc++.so
+      OUTPUT_VARIABLE cxx_runtime OUTPUT_STRIP_TRAILING_WHITESPACE)
+    list(APPEND python_environment "LD_PRELOAD=${asan_runtime}:${cxx_runtime}"
+      "ASAN_OPTIONS=detect_leaks=0")
+  endif()
+  set_tests_properties(python/bindings PROPERTIES ENVIRONMENT "${python_environment}")
 endif()

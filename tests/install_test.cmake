@@ -1,5 +1,5 @@
 # cmake -DBUILD_DIR=build -DWORK_DIR=dir -DCONSUMER_DIR=tests/install [-DLAUNCHER=ccache]
-#       -DTOLERANCE_PX=t -P install_test.cmake
+#       [-DSANITIZE_FLAGS=-fsanitize=...] -DTOLERANCE_PX=t -P install_test.cmake
 #
 # The installable package end to end: `cmake --install BUILD_DIR` into WORK_DIR/prefix,
 # the consumer project CONSUMER_DIR configured and built against that prefix alone and run
@@ -24,8 +24,10 @@ set(launcher "")
 if(LAUNCHER)
   set(launcher "-DCMAKE_CXX_COMPILER_LAUNCHER=${LAUNCHER}")
 endif()
+# A sanitized build's libraries need the consumer built with the same sanitizers.
 run(${CMAKE_COMMAND} -S "${CONSUMER_DIR}" -B "${WORK_DIR}/build" -DCMAKE_BUILD_TYPE=Release
-    "-DCMAKE_PREFIX_PATH=${prefix}" ${launcher})
+    "-DCMAKE_PREFIX_PATH=${prefix}" ${launcher} "-DCMAKE_CXX_FLAGS=${SANITIZE_FLAGS}"
+    "-DCMAKE_EXE_LINKER_FLAGS=${SANITIZE_FLAGS}")
 run(${CMAKE_COMMAND} --build "${WORK_DIR}/build")
 set(smoke "${WORK_DIR}/smoke")
 run("${WORK_DIR}/build/locate_first_frame" "${smoke}" ${TOLERANCE_PX})
