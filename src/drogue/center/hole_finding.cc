@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include <opencv2/imgproc.hpp>
 
@@ -27,16 +28,21 @@ std::vector<cv::Point2d> EllipseInliers(const EllipseFitOptions& options, const 
   return inliers;
 }
 
-// On each ray from `guess_px`, the first dark-to-bright edge walking outwards that is strong
-// enough (absolutely, and relative to the ray's strongest such edge).
-std::vector<cv::Point2d> FirstDarkToBrightEdges(const HoleFindingOptions& options,
-                                                const cv::Mat& image, cv::Point2d guess_px,
-                                                double max_radius_px) {
+// The dark-to-bright edges of one ray from the hole's guess, walking outwards: `first`, the
+// first one strong enough relative to the ray's strongest, and all those at least as far.
+struct RayEdges {
+  cv::Point2d first;
+  std::vector<cv::Point2d> candidates;
+};
+
+// RayEdges on each ray from `guess_px` that has an edge strong enough (absolutely).
+std::vector<RayEdges> DarkToBrightEdges(const HoleFindingOptions& options, const cv::Mat& image,
+                                        cv::Point2d guess_px, double max_radius_px) {
   SubpixelEdgeOptions edge;
   edge.min_strength = options.min_edge_strength;
   edge.smoothing_px = options.edge_smoothing_px;
   edge.polarity = EdgePolarity::kDarkToBright;
-  std::vector<cv::Point2d> points;
+  std::vector<RayEdges> rays;
   for (int r = 0; r < options.num_rays; ++r) {
     const double angle = 2 * CV_PI * r / options.num_rays;
     const cv::Point2d direction(std::cos(angle), std::sin(angle));
@@ -45,14 +51,73 @@ std::vector<cv::Point2d> FirstDarkToBrightEdges(const HoleFindingOptions& option
                                            guess_px + max_radius_px * direction, 1.0));
     double strongest = 0;
     for (const SubpixelEdge& e : edges) strongest = std::max(strongest, e.strength);
-    for (const SubpixelEdge& e : edges) {
-      if (e.strength >= options.min_relative_strength * strongest) {
-        points.push_back(e.point_px);
-        break;
-      }
+    for (size_t i = 0; i < edges.size(); ++i) {
+      if (edges[i].strength < options.min_relative_strength * strongest) continue;
+      RayEdges ray{edges[i].point_px, {}};
+      for (size_t j = i; j < edges.size(); ++j) ray.candidates.push_back(edges[j].point_px);
+      rays.push_back(std::move(ray));
+      break;
     }
   }
+  return rays;
+}
+
+std::vector<cv::Point2d> FirstEdges(const std::vector<RayEdges>& rays) {
+  std::vector<cv::Point2d> points;
+  for (const RayEdges& ray : rays) points.push_back(ray.first);
   return points;
+}
+
+// The hole's edge points, robust to a cluster of wrong first edges (a lit part of the bore,
+// a glint in it): of at most hole_ransac_iterations ellipses through 6 random first edges
+// (seeded, so repeatable), the one whose rays' nearest candidates are closest, with a
+// distance counted at most blob_fit_distance_px (MSAC; a precise fit beats one that passes
+// near more points); on each ray the candidate nearest it if within that distance. Sampling
+// stops at an ellipse that 95% of the rays support. The first edges when no sample fits.
+std::vector<cv::Point2d> RobustHolePoints(const HoleFindingOptions& options,
+                                          const std::vector<RayEdges>& rays) {
+  constexpr int kSample = 6;
+  const int n = static_cast<int>(rays.size());
+  if (n <= kSample || options.hole_ransac_iterations == 0) return FirstEdges(rays);
+  const double max_px = options.blob_fit_distance_px;
+  EllipseFitOptions exact = options.ellipse;
+  exact.min_points = kSample;
+  exact.max_outlier_rounds = 0;
+  cv::RNG rng(0x5eed);
+  std::vector<cv::Point2d> best;
+  double best_cost = n * max_px * max_px;
+  for (int it = 0; it < options.hole_ransac_iterations; ++it) {
+    std::vector<int> indices;
+    while (static_cast<int>(indices.size()) < kSample) {
+      const int i = rng.uniform(0, n);
+      if (std::find(indices.begin(), indices.end(), i) == indices.end()) indices.push_back(i);
+    }
+    std::vector<cv::Point2d> sample;
+    for (int i : indices) sample.push_back(rays[i].first);
+    const EllipseFitResult e = FitEllipseToPoints(exact, sample);
+    if (!e.success) continue;
+    std::vector<cv::Point2d> supported;
+    double cost = 0;
+    for (const RayEdges& ray : rays) {
+      double nearest_px = max_px;
+      std::optional<cv::Point2d> point;
+      for (const cv::Point2d& p : ray.candidates) {
+        const double d = SampsonDistance(e, p);
+        if (d <= nearest_px) {
+          nearest_px = d;
+          point = p;
+        }
+      }
+      cost += nearest_px * nearest_px;
+      if (point) supported.push_back(*point);
+    }
+    if (cost < best_cost) {
+      best_cost = cost;
+      best = std::move(supported);
+      if (best.size() >= 0.95 * n) break;
+    }
+  }
+  return best.size() > kSample ? best : FirstEdges(rays);
 }
 
 // Distance from an ellipse's center to the ellipse along `direction` (unit), px.
@@ -106,6 +171,8 @@ void HoleFindingOptions::Check() const {
              "stereo-model: hole.min_blob_contrast must be positive");
   CheckInput(max_blob_candidates >= 1,
              "stereo-model: hole.max_blob_candidates must be at least 1");
+  CheckInput(std::isfinite(blob_fit_distance_px) && blob_fit_distance_px > 0,
+             "stereo-model: hole.blob_fit_distance_px must be positive");
   CheckInput(fraction(blob_blur_fraction),
              "stereo-model: hole.blob_blur_fraction must be in (0, 1]");
   CheckInput(fraction(blob_search_fraction),
@@ -124,6 +191,8 @@ void HoleFindingOptions::Check() const {
   CheckInput(std::isfinite(edge_smoothing_px) && edge_smoothing_px >= 0,
              "stereo-model: hole.edge_smoothing_px must be >= 0");
   ellipse.Check();
+  CheckInput(hole_ransac_iterations >= 0,
+             "stereo-model: hole.hole_ransac_iterations must be >= 0");
   CheckInput(fraction(min_inlier_fraction),
              "stereo-model: hole.min_inlier_fraction must be in (0, 1]");
   CheckInput(std::isfinite(outline_box_fraction) && outline_box_fraction > 0,
@@ -156,8 +225,10 @@ std::vector<DarkBlob> FindDarkBlobs(const HoleFindingOptions& options, const cv:
       blobs.push_back({{(x + 0.5) * reduction - 0.5, (y + 0.5) * reduction - 0.5}, value});
     }
   }
-  std::sort(blobs.begin(), blobs.end(),
-            [](const DarkBlob& a, const DarkBlob& b) { return a.contrast > b.contrast; });
+  const cv::Point2d roi_center((roi.cols - 1) / 2.0, (roi.rows - 1) / 2.0);
+  std::sort(blobs.begin(), blobs.end(), [&](const DarkBlob& a, const DarkBlob& b) {
+    return cv::norm(a.center_px - roi_center) < cv::norm(b.center_px - roi_center);
+  });
   if (static_cast<int>(blobs.size()) > options.max_blob_candidates)
     blobs.resize(options.max_blob_candidates);
   return blobs;
@@ -176,7 +247,7 @@ ImageEllipse FitHoleEllipse(const HoleFindingOptions& options, const cv::Mat& im
   ImageEllipse out;
   for (int i = 0; i < options.hole_iterations; ++i) {
     const std::vector<cv::Point2d> points =
-        FirstDarkToBrightEdges(options, image, guess_px, max_radius_px);
+        RobustHolePoints(options, DarkToBrightEdges(options, image, guess_px, max_radius_px));
     out.ellipse = FitEllipseToPoints(options.ellipse, points);
     if (!out.ellipse.success) {
       out.message = "hole ellipse: " + out.ellipse.message;
@@ -195,12 +266,21 @@ ImageEllipse FitHoleEllipseAtBestBlob(const HoleFindingOptions& options, const c
                                       const std::vector<DarkBlob>& blobs, double max_radius_px) {
   HoleFindingOptions one_round = options;
   one_round.hole_iterations = 1;
+  one_round.hole_ransac_iterations = 0;  // the score needs no robust start, and most blobs fail
   ImageEllipse best;
+  int best_score = 0;
   for (const DarkBlob& blob : blobs) {
     ImageEllipse candidate = FitHoleEllipse(one_round, image, blob.center_px, max_radius_px);
-    if (candidate.success && candidate.inliers_px.size() > best.inliers_px.size())
+    if (!candidate.success) continue;
+    const int score = static_cast<int>(
+        std::count_if(candidate.inliers_px.begin(), candidate.inliers_px.end(), [&](cv::Point2d p) {
+          return SampsonDistance(candidate.ellipse, p) <= options.blob_fit_distance_px;
+        }));
+    if (score > best_score) {
       best = std::move(candidate);
-    if (best.inliers_px.size() >= 0.9 * options.num_rays) break;
+      best_score = score;
+    }
+    if (best_score >= 0.9 * options.num_rays) break;
   }
   if (!best.success || options.hole_iterations == 1) return best;
   HoleFindingOptions remaining = options;

@@ -4,10 +4,14 @@
 //
 // - Dark blobs: local maxima of the center-surround contrast G(3 sigma) * roi - G(sigma) * roi
 //   in the ROI's central part (a dark disc on a brighter surround scores higher than a dark
-//   band, which is dark around it too), sigma a fraction of the ROI's smaller side.
+//   band, which is dark around it too), sigma a fraction of the ROI's smaller side, nearest
+//   to the ROI's center first (the coupling is at the drogue's center; a canopy's dark
+//   panels can contrast more than a small hole).
 // - The hole from a guess: on each ray from the guess the first dark-to-bright edge walking
 //   outwards that is strong enough (absolutely, and relative to the ray's strongest such
-//   edge); an ellipse with outlier rejection (ellipse.h); its center the next guess.
+//   edge), or where those first edges disagree (a lit part of the bore, a glint), a later
+//   one on the ellipse most rays support (RANSAC); an ellipse with outlier rejection
+//   (ellipse.h); its center the next guess.
 // - The outline: on rays from the ROI center, the strong edge nearest to an expected ellipse,
 //   first the one inscribed in the box around the drogue (background edges lie beyond the
 //   outline, the rim's band edges inside it), then the last fit's, from its center.
@@ -27,8 +31,13 @@ struct HoleFindingOptions {
   // A dark blob must be this much darker than its surround (center-surround contrast), gray
   // levels.
   double min_blob_contrast = 15;
-  // The strongest this many blobs are tried; the one an ellipse fits best is the hole, count.
-  int max_blob_candidates = 8;
+  // The this many blobs nearest the ROI's center are tried; the one an ellipse fits best is
+  // the hole, count.
+  int max_blob_candidates = 16;
+  // "Fits best": the most edge points within this distance of the blob's ellipse, px. A
+  // circle's edges lie within a few tenths of a pixel of its ellipse, a dark panel's or
+  // shadow's corners do not.
+  double blob_fit_distance_px = 1.0;
   // Sigma of the Gaussian blur that finds the dark blob, fraction of the ROI's smaller side.
   double blob_blur_fraction = 1.0 / 40;
   // The blob is searched in this central part of the ROI, fraction of each side.
@@ -50,6 +59,9 @@ struct HoleFindingOptions {
   double edge_smoothing_px = 1.0;
   // Ellipse fits (hole and outline) and their outlier rejection.
   EllipseFitOptions ellipse;
+  // Random samples of the hole's robust edge selection, at most (0 = the first edges), count:
+  // a lit part of the bore or a glint in it puts a cluster of first edges off the rim.
+  int hole_ransac_iterations = 100;
   // An ellipse with fewer inliers than this share of the rays is not found, ratio.
   double min_inlier_fraction = 0.5;
   // The outline is searched near the ellipse inscribed in the ROI scaled by this (the box
@@ -68,7 +80,7 @@ struct DarkBlob {
   double contrast = 0;  // center-surround, gray levels
 };
 
-// The dark blobs of `roi`, the strongest first, at most max_blob_candidates. Computed on an
+// The dark blobs of `roi`, the nearest to its center first, at most max_blob_candidates. Computed on an
 // area-reduced copy (util/image.h), as good at this blur and much faster.
 std::vector<DarkBlob> FindDarkBlobs(const HoleFindingOptions& options, const cv::Mat& roi);
 
@@ -90,8 +102,9 @@ bool HasEnoughInliers(const HoleFindingOptions& options, const ImageEllipse& e);
 ImageEllipse FitHoleEllipse(const HoleFindingOptions& options, const cv::Mat& image,
                             cv::Point2d guess_px, double max_radius_px);
 
-// The hole among `blobs`: the blob whose edges an ellipse explains best after one round (in
-// contrast order, stopping at one that explains 90% of the rays), then its remaining rounds.
+// The hole among `blobs`: the blob whose ellipse after one round (without the robust start)
+// has the most edge points within blob_fit_distance_px (in the blobs' order, stopping at one
+// with 90% of the rays), then its remaining rounds.
 ImageEllipse FitHoleEllipseAtBestBlob(const HoleFindingOptions& options, const cv::Mat& image,
                                       const std::vector<DarkBlob>& blobs, double max_radius_px);
 

@@ -1,0 +1,97 @@
+#include "drogue/center/hole_finding.h"
+
+#include <cmath>
+#include <functional>
+
+#include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
+
+namespace drogue {
+namespace {
+
+constexpr double kHoleRadiusPx = 20;
+const cv::Point2d kHoleCenterPx(100.37, 96.81);
+
+// An image of `gray(u, v)` anti-aliased by 8x8 supersampling of each pixel and blurred by a
+// Gaussian of 1 px; CV_8U.
+cv::Mat Render(cv::Size size, const std::function<double(double, double)>& gray) {
+  constexpr int kSuper = 8;
+  cv::Mat image(size, CV_64F);
+  for (int v = 0; v < image.rows; ++v) {
+    for (int u = 0; u < image.cols; ++u) {
+      double sum = 0;
+      for (int i = 0; i < kSuper; ++i)
+        for (int j = 0; j < kSuper; ++j)
+          sum += gray(u - 0.5 + (j + 0.5) / kSuper, v - 0.5 + (i + 0.5) / kSuper);
+      image.at<double>(v, u) = sum / (kSuper * kSuper);
+    }
+  }
+  cv::GaussianBlur(image, image, cv::Size(0, 0), 1.0);
+  cv::Mat out;
+  image.convertTo(out, CV_8U);
+  return out;
+}
+
+bool InHole(double u, double v) {
+  return std::hypot(u - kHoleCenterPx.x, v - kHoleCenterPx.y) <= kHoleRadiusPx;
+}
+
+// A dark hole (20) in a bright coupling (220) whose bore is lit on its left: the part of the
+// hole outside a disc of 1.5 times its radius shifted right by 0.8 radii is gray (120), so
+// the first dark-to-bright edge on 38% of the rays is the shadow's, not the rim's.
+double LitBore(double u, double v) {
+  if (!InHole(u, v)) return 220;
+  return std::hypot(u - kHoleCenterPx.x - 0.8 * kHoleRadiusPx, v - kHoleCenterPx.y) <=
+                 1.5 * kHoleRadiusPx
+             ? 20
+             : 120;
+}
+
+TEST(HoleFinding, RimOfAPartlyLitBore) {
+  const cv::Mat image = Render(cv::Size(200, 190), LitBore);
+  const HoleFindingOptions options;
+  const ImageEllipse hole =
+      FitHoleEllipse(options, image, kHoleCenterPx + cv::Point2d(4, -3), 40);
+  ASSERT_TRUE(hole.success) << hole.message;
+  EXPECT_NEAR(hole.ellipse.center_px.x, kHoleCenterPx.x, 0.1);
+  EXPECT_NEAR(hole.ellipse.center_px.y, kHoleCenterPx.y, 0.1);
+  EXPECT_NEAR(hole.ellipse.semi_axis1_px, kHoleRadiusPx, 0.2);
+  EXPECT_NEAR(hole.ellipse.semi_axis2_px, kHoleRadiusPx, 0.2);
+  EXPECT_GE(hole.inliers_px.size(), 0.8 * options.num_rays);
+
+  // The first edges alone are pulled towards the shadow's edge.
+  HoleFindingOptions first_edges = options;
+  first_edges.hole_ransac_iterations = 0;
+  const ImageEllipse pulled =
+      FitHoleEllipse(first_edges, image, kHoleCenterPx + cv::Point2d(4, -3), 40);
+  ASSERT_TRUE(pulled.success);
+  EXPECT_GT(cv::norm(pulled.ellipse.center_px - kHoleCenterPx), 0.5);
+}
+
+// A bright canopy (200) with two dark panels (10), quadrilaterals larger and darker around
+// than the hole, and the hole (30) at the center of a coupling ring (230).
+double Canopy(double u, double v) {
+  const auto in_quad = [](double u, double v, double u0, double v0) {
+    return u > u0 && u < u0 + 38 && v > v0 + 0.3 * (u - u0) && v < v0 + 34 + 0.2 * (u - u0);
+  };
+  if (InHole(u, v)) return 30;
+  if (std::hypot(u - kHoleCenterPx.x, v - kHoleCenterPx.y) <= kHoleRadiusPx + 8) return 230;
+  if (in_quad(u, v, 20, 20) || in_quad(u, v, 135, 120)) return 10;
+  return 200;
+}
+
+TEST(HoleFinding, TheHoleAmongDarkPanels) {
+  const cv::Mat image = Render(cv::Size(200, 190), Canopy);
+  const HoleFindingOptions options;
+  const std::vector<DarkBlob> blobs = FindDarkBlobs(options, image);
+  ASSERT_GE(blobs.size(), 1u);
+  const ImageEllipse hole =
+      FitHoleEllipseAtBestBlob(options, image, blobs, HoleMaxRadiusPx(options, image.size()));
+  ASSERT_TRUE(hole.success) << hole.message;
+  EXPECT_NEAR(hole.ellipse.center_px.x, kHoleCenterPx.x, 0.1);
+  EXPECT_NEAR(hole.ellipse.center_px.y, kHoleCenterPx.y, 0.1);
+  EXPECT_NEAR(hole.ellipse.semi_axis1_px, kHoleRadiusPx, 0.2);
+}
+
+}  // namespace
+}  // namespace drogue
