@@ -23,42 +23,6 @@
 namespace drogue {
 namespace {
 
-// Scenario indices: `per_group` evenly spaced frames of each run of kExperimentGroupSize.
-std::vector<int> SampleFrames(int num_frames, int per_group) {
-  std::vector<int> indices;
-  for (int start = 0; start < num_frames; start += kExperimentGroupSize) {
-    const int size = std::min(kExperimentGroupSize, num_frames - start);
-    const int take = std::min(per_group, size);
-    for (int i = 0; i < take; ++i) {
-      indices.push_back(start + (take == 1 ? (size - 1) / 2 : i * (size - 1) / (take - 1)));
-    }
-  }
-  return indices;
-}
-
-// Renders the frames into DIR as a dataset, `threads` frames at a time.
-void RenderDataset(const Scenario& scenario, const std::vector<int>& indices,
-                   const std::string& dir, const ExperimentProgress& progress) {
-  DatasetWriter writer(dir, scenario.rig);
-  const int threads = std::max(1u, std::thread::hardware_concurrency());
-  const int total = static_cast<int>(indices.size());
-  if (progress) progress("render", 0, total);
-  for (int start = 0; start < total; start += threads) {
-    const int count = std::min(threads, total - start);
-    std::vector<StereoFrame> frames(count);
-    std::vector<std::thread> workers;
-    for (int i = 0; i < count; ++i) {
-      workers.emplace_back([&, i] { frames[i] = RenderScenarioFrame(scenario, indices[start + i]); });
-    }
-    for (std::thread& worker : workers) worker.join();
-    for (int i = 0; i < count; ++i) {
-      writer.Add(indices[start + i], frames[i].left, frames[i].right, frames[i].ground_truth);
-    }
-    if (progress) progress("render", start + count, total);
-  }
-  writer.Finish();
-}
-
 // (X, Y) of the rig axis (experiment.h), mm.
 cv::Point2d RigAxisMm(const StereoRig& rig) {
   const cv::Vec3d axis = rig.RightCenterInLeftMm() / 2;
@@ -92,35 +56,6 @@ std::pair<int, int> RoiCoverage(const Scenario& scenario, const std::vector<Fram
   return {covered, frames};
 }
 
-// Runs every method on the dataset through the sequence runner, all results into
-// `results_path`; returns each run's summary and its times in `timing`, in options.methods order.
-std::vector<SequenceSummary> RunMethods(const ExperimentOptions& options, const Dataset& dataset,
-                                        const std::string& results_path,
-                                        const ExperimentProgress& progress,
-                                        std::vector<MethodTiming>& timing) {
-  std::vector<SequenceSummary> summaries;
-  ResultsWriter writer(results_path);
-  for (const std::string& method : options.methods) {
-    SequenceOptions sequence;
-    sequence.locate.method = method;
-    std::unique_ptr<BoxSource> boxes;
-    if (options.box_from_groundtruth) {
-      boxes = std::make_unique<GroundTruthBoxSource>(dataset);
-    } else {
-      boxes = std::make_unique<StageOne>(StageOneOptions{});
-    }
-    const Timer method_timer;
-    if (progress) progress("run " + method, 0, dataset.num_frames());
-    DatasetSource source(dataset);
-    summaries.push_back(RunSequence(sequence, source, *boxes, writer, [&](const SequenceProgress& p) {
-      if (progress) progress("run " + method, p.done, p.total);
-    }));
-    timing.push_back({method, method_timer.ElapsedMs() / 1000, summaries.back().timing});
-  }
-  writer.Commit();
-  return summaries;
-}
-
 // The results against the ground truth: Evaluate's report, the error by displacement and
 // the stage-1 figures of each method.
 void Measure(const ExperimentOptions& options, const Scenario& scenario, const Dataset& dataset,
@@ -139,6 +74,74 @@ void Measure(const ExperimentOptions& options, const Scenario& scenario, const D
 
 }  // namespace
 
+std::vector<int> SampleExperimentFrames(int num_frames, int per_group) {
+  std::vector<int> indices;
+  for (int start = 0; start < num_frames; start += kExperimentGroupSize) {
+    const int size = std::min(kExperimentGroupSize, num_frames - start);
+    const int take = std::min(per_group, size);
+    for (int i = 0; i < take; ++i) {
+      indices.push_back(start + (take == 1 ? (size - 1) / 2 : i * (size - 1) / (take - 1)));
+    }
+  }
+  return indices;
+}
+
+void RenderExperimentDataset(const StereoRig& rig, const std::vector<DatasetFrame>& frames,
+                             const std::string& dir, const std::string& stage,
+                             const ExperimentProgress& progress) {
+  DatasetWriter writer(dir, rig);
+  const int threads = std::max(1u, std::thread::hardware_concurrency());
+  const int total = static_cast<int>(frames.size());
+  if (progress) progress(stage, 0, total);
+  for (int start = 0; start < total; start += threads) {
+    const int count = std::min(threads, total - start);
+    std::vector<StereoFrame> rendered(count);
+    std::vector<std::thread> workers;
+    for (int i = 0; i < count; ++i) {
+      workers.emplace_back([&, i] {
+        const DatasetFrame& f = frames[start + i];
+        rendered[i] = RenderScenarioFrame(*f.scenario, f.index);
+      });
+    }
+    for (std::thread& worker : workers) worker.join();
+    for (int i = 0; i < count; ++i) {
+      writer.Add(frames[start + i].id, rendered[i].left, rendered[i].right,
+                 rendered[i].ground_truth);
+    }
+    if (progress) progress(stage, start + count, total);
+  }
+  writer.Finish();
+}
+
+std::vector<SequenceSummary> RunExperimentMethods(const ExperimentOptions& options,
+                                                  const Dataset& dataset,
+                                                  const std::string& results_path,
+                                                  const std::string& stage,
+                                                  const ExperimentProgress& progress,
+                                                  std::vector<MethodTiming>& timing) {
+  std::vector<SequenceSummary> summaries;
+  ResultsWriter writer(results_path);
+  for (const std::string& method : options.methods) {
+    SequenceOptions sequence;
+    sequence.locate.method = method;
+    std::unique_ptr<BoxSource> boxes;
+    if (options.box_from_groundtruth) {
+      boxes = std::make_unique<GroundTruthBoxSource>(dataset);
+    } else {
+      boxes = std::make_unique<StageOne>(StageOneOptions{});
+    }
+    const Timer method_timer;
+    if (progress) progress(stage + method, 0, dataset.num_frames());
+    DatasetSource source(dataset);
+    summaries.push_back(RunSequence(sequence, source, *boxes, writer, [&](const SequenceProgress& p) {
+      if (progress) progress(stage + method, p.done, p.total);
+    }));
+    timing.push_back({method, method_timer.ElapsedMs() / 1000, summaries.back().timing});
+  }
+  writer.Commit();
+  return summaries;
+}
+
 void ExperimentOptions::Check() const {
   CheckInput(!suite.empty(), "experiment: suite must name a scenario");
   CheckInput(!methods.empty(), "experiment: methods must not be empty");
@@ -155,6 +158,14 @@ void ExperimentOptions::Check() const {
   CheckInput(frames_per_group >= 1 && frames_per_group <= kExperimentGroupSize,
              "experiment: frames_per_group must be in 1.." + std::to_string(kExperimentGroupSize));
   CheckInput(!out_dir.empty(), "experiment: out_dir must be given");
+  CheckInput(factors.empty() || suite == kRobustnessSuite,
+             "experiment: factors are for suite " + std::string(kRobustnessSuite));
+  std::set<std::string> seen_factors;
+  for (const std::string& factor : factors) {
+    FindSweepFactor(factor);
+    CheckInput(seen_factors.insert(factor).second,
+               "experiment: factors: '" + factor + "' is given twice");
+  }
 }
 
 double LateralDisplacementMm(const GroundTruthRow& row, const cv::Point2d& rig_axis_mm) {
@@ -248,7 +259,7 @@ ExperimentResult RunExperiment(const ExperimentOptions& options,
   const std::string& out = options.out_dir;
   const Scenario scenario = MakeNamedScenario(options.suite, options.seed);
   result.frame_ids =
-      SampleFrames(static_cast<int>(scenario.frames.size()), options.frames_per_group);
+      SampleExperimentFrames(static_cast<int>(scenario.frames.size()), options.frames_per_group);
   CheckInput(!result.frame_ids.empty(), "experiment: scenario " + options.suite + " has no frames");
   std::error_code error;
   std::filesystem::create_directories(out, error);
@@ -256,14 +267,16 @@ ExperimentResult RunExperiment(const ExperimentOptions& options,
   result.frames = static_cast<int>(result.frame_ids.size());
   const std::string data_dir = out + "/data";
   Timer stage;
-  RenderDataset(scenario, result.frame_ids, data_dir, progress);
+  std::vector<DatasetFrame> frames;
+  for (int id : result.frame_ids) frames.push_back({&scenario, id, id});
+  RenderExperimentDataset(scenario.rig, frames, data_dir, "render", progress);
   result.render_s = stage.ElapsedMs() / 1000;
 
   stage.Restart();
   const Dataset dataset = Dataset::Open(data_dir);
   const std::string results_path = out + "/results.jsonl";
   const std::vector<SequenceSummary> summaries =
-      RunMethods(options, dataset, results_path, progress, result.timing);
+      RunExperimentMethods(options, dataset, results_path, "run ", progress, result.timing);
   result.run_s = stage.ElapsedMs() / 1000;
 
   ReadReport read_report;

@@ -30,7 +30,9 @@
 #include "drogue/center/estimator.h"
 #include "drogue/eval/budget.h"
 #include "drogue/eval/metrics.h"
+#include "drogue/dataset/dataset.h"
 #include "drogue/pipeline/sequence.h"
+#include "drogue/sim/scenario.h"
 
 namespace drogue {
 
@@ -39,12 +41,20 @@ inline constexpr double kDisplacementBinMm = 100;     // width of a displacement
 inline constexpr double kPaperRmsVerticalPx = 0.47;   // the paper's Table 1, px
 inline constexpr double kPaperRmsHorizontalPx = 0.78;
 
+// The suite of the breakdown curves (eval/robustness.h), not a named scenario.
+inline constexpr char kRobustnessSuite[] = "robustness";
+
 struct ExperimentOptions {
-  std::string suite = "paper";  // a named scenario (sim/scenario_library.h): paper, hard, smoke, ...
+  // A named scenario (sim/scenario_library.h): paper, hard, smoke, ...; or kRobustnessSuite
+  // (RunRobustness, eval/robustness.h).
+  std::string suite = "paper";
   // Center methods (center/estimator.h), every one by default; the first is the reference
   // of the improvement ratios.
   std::vector<std::string> methods = CenterMethodNames();
-  int frames_per_group = 10;    // frames sampled from each group, 1..kExperimentGroupSize
+  int frames_per_group = 10;    // frames sampled from each group (robustness: from each
+                                // level), 1..kExperimentGroupSize
+  // Suite robustness: the sweep factors (sim/scenario_library.h, SweepFactors()); empty = all.
+  std::vector<std::string> factors;
   std::uint64_t seed = 1;       // of the scenario (noise, random poses)
   std::string out_dir;          // OUT: data/, results.jsonl, experiment.json, plots
   // Stage 1 replaced by the ground-truth box (GroundTruthBoxSource, eval/groundtruth_box.h);
@@ -104,6 +114,32 @@ using ExperimentProgress = std::function<void(const std::string& stage, int done
 // OUT; a method that loses frames is not an error (they are counted as lost).
 ExperimentResult RunExperiment(const ExperimentOptions& options,
                                const ExperimentProgress& progress = {});
+
+// Building blocks of RunExperiment (also of the sweep, eval/robustness.h):
+// The scenario indices sampled: `per_group` evenly spaced frames of each run of
+// kExperimentGroupSize (the middle one when per_group is 1).
+std::vector<int> SampleExperimentFrames(int num_frames, int per_group);
+// A frame of an experiment's dataset: frame `index` of `scenario`, written as frame `id`.
+struct DatasetFrame {
+  const Scenario* scenario = nullptr;
+  int index = 0;
+  int id = 0;
+};
+// Renders the frames into the dataset directory `dir` on `rig` (the scenarios' rig), as many
+// at a time as there are cores; progress under `stage`.
+void RenderExperimentDataset(const StereoRig& rig, const std::vector<DatasetFrame>& frames,
+                             const std::string& dir, const std::string& stage,
+                             const ExperimentProgress& progress);
+// Runs every method of options.methods on the dataset through the sequence runner (stage 1,
+// or the ground-truth box with options.box_from_groundtruth), all results into
+// `results_path`; progress under `stage` + the method's name. Returns each run's summary
+// and adds its times to `timing`, in options.methods order.
+std::vector<SequenceSummary> RunExperimentMethods(const ExperimentOptions& options,
+                                                  const Dataset& dataset,
+                                                  const std::string& results_path,
+                                                  const std::string& stage,
+                                                  const ExperimentProgress& progress,
+                                                  std::vector<MethodTiming>& timing);
 
 // What OUT/experiment.json holds: the options (suite, seed, frames_per_group,
 // box_from_groundtruth), frames and frame_ids, paper_reference (Table 1's RMS), the totals of

@@ -49,6 +49,36 @@ bool PlotErrorVsDisplacement(const std::string& dir,
                     "set key outside right\n" + plot + "\n");
 }
 
+bool PlotBreakdown(const std::string& dir, const FactorBreakdown& breakdown) {
+  // One data block per method: level, RMS (NaN: none ok, gnuplot leaves a gap), lost %.
+  const std::string name = "breakdown_" + breakdown.factor.name;
+  std::string data, rms_plot, lost_plot;
+  for (std::size_t m = 0; m < breakdown.methods.size(); ++m) {
+    const MethodCurve& curve = breakdown.methods[m];
+    data += "# " + curve.method + "\n";
+    for (const LevelFigures& f : curve.levels) {
+      data += std::to_string(f.level) + " " +
+              (f.rms_radial_px ? std::to_string(*f.rms_radial_px) : std::string("NaN")) + " " +
+              std::to_string(f.lost_percent) + "\n";
+    }
+    data += "\n\n";
+    const std::string source = std::string(m == 0 ? "plot " : ", ") + "'" + name + ".dat' index " +
+                               std::to_string(m);
+    rms_plot += source + " using 1:2 with linespoints lw 2 title '" + curve.method + "'";
+    lost_plot += source + " using 1:3 with linespoints lw 2 title '" + curve.method + "'";
+  }
+  const std::vector<double>& levels = breakdown.factor.levels;
+  const bool reversed = levels.size() >= 2 && levels.back() < levels.front();
+  const std::string xrange = std::string("set xrange [*:*]") + (reversed ? " reverse" : "") + "\n";
+  return RunGnuplot(
+      dir, name, data,
+      "set multiplot layout 2,1 title 'Breakdown: " + breakdown.factor.name + "'\n" +
+          "set grid\nset key outside right\n" + xrange +
+          "set ylabel 'radial RMS error, px'\nset logscale y\nunset xlabel\n" + rms_plot +
+          "\nunset logscale y\nset ylabel 'lost, %'\nset yrange [0:100]\nset xlabel '" +
+          breakdown.factor.level_name + "'\n" + lost_plot + "\nunset multiplot\n");
+}
+
 bool PlotDepthMap(const std::string& dir, const DepthMapResult& depth) {
   if (depth.depth_mm.empty()) return false;
   std::string data;

@@ -15,6 +15,7 @@
 #include "drogue/center/estimator.h"
 #include "drogue/depth/depth_map.h"
 #include "drogue/eval/experiment.h"
+#include "drogue/eval/robustness.h"
 
 namespace drogue {
 
@@ -30,6 +31,12 @@ bool RunGnuplot(const std::string& dir, const std::string& name, const std::stri
 // Writes DIR/error_vs_displacement.png. Returns false (and writes nothing) without gnuplot.
 bool PlotErrorVsDisplacement(const std::string& dir,
                              const std::vector<MethodDisplacement>& displacement);
+
+// The breakdown of one sweep factor (eval/robustness.h): above, each method's radial RMS
+// error (px, log scale) against the level; below, its lost rate (%). One curve per method;
+// the level axis runs from mild to severe (reversed where the levels fall, as JPEG quality).
+// Writes DIR/breakdown_FACTOR.png. Returns false (and writes nothing) without gnuplot.
+bool PlotBreakdown(const std::string& dir, const FactorBreakdown& breakdown);
 
 // The depth map as an image (cells, mm; no-point cells blank), like the paper's Fig. 3.
 // Writes DIR/depth_map.png. Returns false without gnuplot or for an empty map.

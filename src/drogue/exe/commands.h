@@ -23,7 +23,8 @@ void AddCalibrateCommand(CLI::App& app);
 void AddTrainDetectorCommand(CLI::App& app);
 // `drogue render --scenario NAME | --scenario-file F.yaml --out DIR [--seed N] [--calib C]`.
 void AddRenderCommand(CLI::App& app);
-// `drogue experiment [--out DIR] [--suite paper|hard] [--methods a,b] [--frames-per-group N]`.
+// `drogue experiment [--out DIR] [--suite paper|hard|robustness] [--methods a,b]
+//   [--frames-per-group N] [--factors f,g]`.
 void AddExperimentCommand(CLI::App& app);
 // `drogue diagnose DIR --results FILE.jsonl --scenario NAME [--seed N]`: the stage budget.
 void AddDiagnoseCommand(CLI::App& app);

@@ -427,6 +427,82 @@ Scenario MakeNamedScenario(const std::string& name, std::uint64_t seed, const St
   return scenario;
 }
 
+const std::vector<SweepFactor>& SweepFactors() {
+  static const std::vector<SweepFactor> factors = {
+      {"motion-blur", "motion blur length at the coupling center, px", {0, 3, 6, 12, 24}},
+      {"defocus", "defocus disc diameter at the coupling center, px", {0, 3, 6, 9, 12}},
+      {"noise", "read noise sigma, gray levels", {1.5, 5, 10, 20, 40}},
+      {"glare", "coupling specular reflectance", {0, 0.25, 0.5, 0.75, 1}},
+      {"jpeg", "JPEG quality", {95, 60, 30, 15, 5}},
+  };
+  return factors;
+}
+
+const SweepFactor& FindSweepFactor(const std::string& name) {
+  std::string known;
+  for (const SweepFactor& f : SweepFactors()) {
+    if (f.name == name) return f;
+    known += (known.empty() ? "" : ", ") + f.name;
+  }
+  throw InputError("unknown sweep factor '" + name + "' (known: " + known + ")");
+}
+
+Scenario MakeSweepScenario(const std::string& name, double level, std::uint64_t seed,
+                           const StereoRig& rig) {
+  FindSweepFactor(name);
+  const std::string what = "sweep " + name + ": level " + std::to_string(level);
+  CheckInput(std::isfinite(level) && level >= 0, what + " must be >= 0");
+  CheckInput(name != "glare" || level <= 1, what + " must be in [0, 1]");
+  CheckInput(name != "jpeg" || (level >= 1 && level <= 100 && level == std::round(level)),
+             what + " must be a whole quality in 1..100");
+  rig.Check();
+  Scenario scenario;
+  scenario.name = "sweep-" + name;
+  scenario.rig = rig;
+  scenario.seed = seed;
+  std::mt19937_64 rng(seed);
+  ScenarioFrame defaults;
+  defaults.background = RandomBackground(rng);
+  defaults.background.distance_mm = 6000;
+  defaults.background.brightness = 0.8;
+  Builder builder(&scenario, defaults);
+  for (int i = 0; i < kSweepFramesPerLevel; ++i) AddRandomPose(builder, rng);
+  // Every random choice is drawn whatever the factor and level, so that all sweeps agree.
+  DrogueModel glossy = scenario.model;
+  RandomizeDrogueAppearance(rng, &glossy);
+  constexpr double kExposureMs = 10;
+  const double focal_px = rig.K1(0, 0);
+  for (ScenarioFrame& f : scenario.frames) {
+    const double direction = Uniform(rng, 0, 2 * CV_PI);
+    const Lighting sun = RandomSun(rng, false);
+    const BackgroundOptions sky = RandomSky(rng, false);
+    const double z_mm = CouplingCenterInLeftMm(scenario.model, f.pose).z;
+    if (name == "motion-blur" && level > 0) {
+      f.sensor.exposure_ms = kExposureMs;
+      f.sensor.exposure_subframes = 15;
+      const double speed_mm_per_s = level * z_mm / (focal_px * kExposureMs / 1000);
+      f.velocity_mm_per_s = speed_mm_per_s * cv::Vec3d(std::cos(direction), std::sin(direction), 0);
+    } else if (name == "defocus" && level > 0) {
+      f.sensor.focus_distance_mm = kSweepFocusDistanceMm;
+      f.sensor.aperture_mm = level / (focal_px * (1 / z_mm - 1 / kSweepFocusDistanceMm));
+    } else if (name == "noise") {
+      f.sensor.read_noise_gray = level;
+    } else if (name == "glare") {
+      f.lighting = sun;
+      f.background = sky;
+    } else if (name == "jpeg") {
+      f.sensor.jpeg_quality = static_cast<int>(level);
+    }
+  }
+  if (name == "glare") {
+    glossy.coupling_specular = level;
+    glossy.canopy_specular = 0.2 * level;
+    glossy.bore_depth_mm = 0;
+    scenario.model = glossy;
+  }
+  return scenario;
+}
+
 namespace {
 
 // Puts the scenario on another rig: its frames whose drogue is no longer inside both images

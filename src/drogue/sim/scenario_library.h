@@ -84,6 +84,44 @@ namespace drogue {
 
 inline constexpr double kPaperLikeWallTextureAlbedo = 0.12;  // albedo units
 
+// Sweeps (the breakdown curves of eval/robustness.h): one factor at a level, everything else
+// fixed. A sweep scenario has kSweepFramesPerLevel frames: random poses as the appearance
+// scenarios' (1700..3000 mm, X +-300, Y +-250 mm, yaw and pitch +-10 deg, any roll) and any
+// per-frame random choice drawn from `seed` alone, so every level of every factor shows the
+// same poses (and the same noise pattern, keyed by the frame index); only the factor differs.
+// Factors (SweepFactors(), levels mildest first):
+// - motion-blur: the blur's length at the coupling center in the left image, px: a 10 ms
+//   exposure (15 sub-frames) with a lateral velocity (in the left x-y plane, a random
+//   direction per frame) of level * z / (fx * 10 ms), z the coupling center's depth.
+//   0 = no exposure time.
+// - defocus: the defocus disc's diameter at the coupling center, px: the lens focused at
+//   kSweepFocusDistanceMm with the aperture that gives that disc at the coupling center's
+//   depth (sensor.h). 0 = no defocus.
+// - noise: the read noise's standard deviation, gray levels (shot noise as the default).
+// - glare: the metal coupling's specular reflectance (the canopy's: 0.2 times it) of the
+//   glare scenario's randomized drogue (RandomizeDrogueAppearance, its bore removed so the
+//   hole stays dark: glints only) under the sun behind the rig (RandomSun) and a sky
+//   (RandomSky). 0 = matte, under the same sun and sky.
+// - jpeg: the JPEG quality of both images (1..100, lower is worse).
+// The other factors render the default drogue in front of the named scenarios' default photo.
+inline constexpr int kSweepFramesPerLevel = 10;
+inline constexpr double kSweepFocusDistanceMm = 100000;  // defocus: the lens's focus, mm
+
+struct SweepFactor {
+  std::string name;             // motion-blur, defocus, noise, glare, jpeg
+  std::string level_name;       // what a level is, with its unit
+  std::vector<double> levels;   // mildest first
+};
+const std::vector<SweepFactor>& SweepFactors();
+// The factor named `name`; throws InputError for an unknown one (the message lists them).
+const SweepFactor& FindSweepFactor(const std::string& name);
+
+// The sweep scenario of factor `name` at `level` (above). Throws InputError for an unknown
+// factor (FindSweepFactor) or a level outside the factor's range (negative, or a JPEG
+// quality outside 1..100).
+Scenario MakeSweepScenario(const std::string& name, double level, std::uint64_t seed = 1,
+                           const StereoRig& rig = PaperRig());
+
 // Builds a named scenario for `rig` (poses are fitted into its images). Throws InputError
 // for an unknown name (the message lists NamedScenarioNames()).
 Scenario MakeNamedScenario(const std::string& name, std::uint64_t seed = 1,

@@ -444,5 +444,68 @@ TEST(MakeNamedScenario, ExposureScenarioGainsDifferByAtMost2x) {
   EXPECT_GT(largest, 1.6);
 }
 
+// Sweep scenarios: the level sets exactly its factor, the poses are those of every level.
+TEST(MakeSweepScenario, EachLevelSetsOnlyItsFactorOnTheSamePoses) {
+  const Scenario reference = MakeSweepScenario("noise", 1.5, 3);
+  ASSERT_EQ(reference.frames.size(), static_cast<std::size_t>(kSweepFramesPerLevel));
+  const double fx = reference.rig.K1(0, 0);
+  const ScenarioFrame defaults;
+  const Scenario matte = MakeSweepScenario("glare", 0, 3);
+  for (const SweepFactor& factor : SweepFactors()) {
+    ASSERT_EQ(factor.levels.size(), 5u) << factor.name;
+    for (double level : factor.levels) {
+      const Scenario s = MakeSweepScenario(factor.name, level, 3);
+      ASSERT_EQ(s.frames.size(), reference.frames.size());
+      const bool glare = factor.name == "glare";
+      EXPECT_EQ(s.model.coupling_specular, glare ? level : 0) << factor.name;
+      EXPECT_EQ(s.model.canopy_specular, glare ? 0.2 * level : 0) << factor.name;
+      EXPECT_EQ(s.model.bore_depth_mm, 0);
+      for (std::size_t i = 0; i < s.frames.size(); ++i) {
+        const ScenarioFrame& f = s.frames[i];
+        EXPECT_EQ(f.pose.rim_center_in_left_mm, reference.frames[i].pose.rim_center_in_left_mm);
+        EXPECT_EQ(f.pose.rotation_left_from_drogue, reference.frames[i].pose.rotation_left_from_drogue);
+        EXPECT_EQ(f.sensor.read_noise_gray, factor.name == "noise" ? level : defaults.sensor.read_noise_gray);
+        EXPECT_EQ(f.sensor.jpeg_quality, factor.name == "jpeg" ? level : 0);
+        EXPECT_EQ(f.background.type, glare ? "sky" : "photo");
+        EXPECT_EQ(f.lighting.sun_angular_diameter_deg > 0, glare);
+        const cv::Point3d center = CouplingCenterInLeftMm(s.model, f.pose);
+        if (factor.name == "motion-blur" && level > 0) {
+          // The coupling center's travel over the exposure, projected: the level (perspective
+          // and distortion bend it by well under kTravelTolerance).
+          constexpr double kTravelTolerance = 0.03;
+          const double half_s = f.sensor.exposure_ms / 2000;
+          const std::vector<cv::Point2d> ends = ProjectToLeft(
+              s.rig, {CouplingCenterInLeftMm(s.model, PoseAtTime(f, -half_s)),
+                      CouplingCenterInLeftMm(s.model, PoseAtTime(f, half_s))});
+          EXPECT_NEAR(cv::norm(ends[1] - ends[0]), level, kTravelTolerance * level);
+        } else {
+          EXPECT_EQ(f.sensor.exposure_ms, 0) << factor.name;
+        }
+        if (factor.name == "defocus" && level > 0) {
+          // The sensor's disc diameter (sensor.h) at the coupling center's depth.
+          const double disc_px = fx * f.sensor.aperture_mm *
+                                 std::abs(1 / center.z - 1 / f.sensor.focus_distance_mm);
+          EXPECT_NEAR(disc_px, level, 1e-9);
+        } else {
+          EXPECT_EQ(f.sensor.focus_distance_mm, 0) << factor.name;
+        }
+        if (glare) {
+          EXPECT_EQ(f.lighting.direction_to_light_in_left,
+                    matte.frames[i].lighting.direction_to_light_in_left);
+        }
+      }
+    }
+  }
+}
+
+TEST(MakeSweepScenario, RejectsAnUnknownFactorAndLevelsOutOfRange) {
+  EXPECT_THROW(MakeSweepScenario("no-such-factor", 1), InputError);
+  EXPECT_THROW(MakeSweepScenario("noise", -1), InputError);
+  EXPECT_THROW(MakeSweepScenario("glare", 1.5), InputError);
+  EXPECT_THROW(MakeSweepScenario("jpeg", 0), InputError);
+  EXPECT_THROW(MakeSweepScenario("jpeg", 40.5), InputError);
+  EXPECT_THROW(MakeSweepScenario("motion-blur", std::nan("")), InputError);
+}
+
 }  // namespace
 }  // namespace drogue
