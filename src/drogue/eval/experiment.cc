@@ -290,12 +290,15 @@ ExperimentResult RunExperiment(const ExperimentOptions& options,
     result.notes.push_back("stage 1 (detection + tracking) replaced by the ground-truth box");
   }
   result.total_s = total.ElapsedMs() / 1000;
-
-  std::ofstream file(out + "/experiment.json");
-  file << ToJson(options, result).dump(2) << "\n";
-  CheckInput(static_cast<bool>(file), out + "/experiment.json: cannot write");
+  WriteExperimentJson(out + "/experiment.json", ToJson(options, result));
   result.success = true;
   return result;
+}
+
+void WriteExperimentJson(const std::string& path, const nlohmann::json& j) {
+  std::ofstream file(path);
+  file << j.dump(2) << "\n";
+  CheckInput(static_cast<bool>(file), path + ": cannot write");
 }
 
 std::string FormatTable1(const ExperimentResult& result) {

@@ -141,6 +141,9 @@ std::vector<SequenceSummary> RunExperimentMethods(const ExperimentOptions& optio
                                                   const ExperimentProgress& progress,
                                                   std::vector<MethodTiming>& timing);
 
+// Writes `j` to `path` (OUT/experiment.json); throws InputError naming it if it cannot.
+void WriteExperimentJson(const std::string& path, const nlohmann::json& j);
+
 // What OUT/experiment.json holds: the options (suite, seed, frames_per_group,
 // box_from_groundtruth), frames and frame_ids, paper_reference (Table 1's RMS), the totals of
 // ToJson(result.report), and per method (options.methods order) its ToJson(EvalReport) entry

@@ -3,7 +3,6 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <set>
 
@@ -132,9 +131,7 @@ RobustnessResult RunRobustness(const ExperimentOptions& options,
     result.notes.push_back("stage 1 (detection + tracking) replaced by the ground-truth box");
   }
   result.total_s = total.ElapsedMs() / 1000;
-  std::ofstream file(out + "/experiment.json");
-  file << ToJson(options, result).dump(2) << "\n";
-  CheckInput(static_cast<bool>(file), out + "/experiment.json: cannot write");
+  WriteExperimentJson(out + "/experiment.json", ToJson(options, result));
   result.success = true;
   return result;
 }

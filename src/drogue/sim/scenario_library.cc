@@ -43,6 +43,7 @@ class Builder {
     return Push(Pose(dx, dy, distance_mm, yaw_deg, pitch_deg, roll_deg));
   }
   DrogueModel& model() { return s_->model; }
+  ScenarioFrame& frame(int index) { return s_->frames[index]; }
   ScenarioFrame& AddNegative() {
     ScenarioFrame frame = defaults_;
     frame.drogue_visible = false;
@@ -405,13 +406,12 @@ std::vector<std::string> NamedScenarioNames() {
   return names;
 }
 
-Scenario MakeNamedScenario(const std::string& name, std::uint64_t seed, const StereoRig& rig) {
-  const auto it = NamedBuilders().find(name);
-  if (it == NamedBuilders().end()) {
-    std::string known;
-    for (const std::string& n : NamedScenarioNames()) known += (known.empty() ? "" : ", ") + n;
-    throw InputError("unknown scenario '" + name + "' (known: " + known + ")");
-  }
+namespace {
+
+// A scenario named `name` on `rig` with `seed` whose frames `build` adds, drawing from the
+// seed's generator after the frames' default background (a random photo at 6000 mm).
+Scenario BuildScenario(const std::string& name, std::uint64_t seed, const StereoRig& rig,
+                       const std::function<void(Builder&, std::mt19937_64&)>& build) {
   rig.Check();
   Scenario scenario;
   scenario.name = name;
@@ -423,8 +423,20 @@ Scenario MakeNamedScenario(const std::string& name, std::uint64_t seed, const St
   defaults.background.distance_mm = 6000;
   defaults.background.brightness = 0.8;
   Builder builder(&scenario, defaults);
-  it->second(builder, rng);
+  build(builder, rng);
   return scenario;
+}
+
+}  // namespace
+
+Scenario MakeNamedScenario(const std::string& name, std::uint64_t seed, const StereoRig& rig) {
+  const auto it = NamedBuilders().find(name);
+  if (it == NamedBuilders().end()) {
+    std::string known;
+    for (const std::string& n : NamedScenarioNames()) known += (known.empty() ? "" : ", ") + n;
+    throw InputError("unknown scenario '" + name + "' (known: " + known + ")");
+  }
+  return BuildScenario(name, seed, rig, it->second);
 }
 
 const std::vector<SweepFactor>& SweepFactors() {
@@ -455,52 +467,44 @@ Scenario MakeSweepScenario(const std::string& name, double level, std::uint64_t 
   CheckInput(name != "glare" || level <= 1, what + " must be in [0, 1]");
   CheckInput(name != "jpeg" || (level >= 1 && level <= 100 && level == std::round(level)),
              what + " must be a whole quality in 1..100");
-  rig.Check();
-  Scenario scenario;
-  scenario.name = "sweep-" + name;
-  scenario.rig = rig;
-  scenario.seed = seed;
-  std::mt19937_64 rng(seed);
-  ScenarioFrame defaults;
-  defaults.background = RandomBackground(rng);
-  defaults.background.distance_mm = 6000;
-  defaults.background.brightness = 0.8;
-  Builder builder(&scenario, defaults);
-  for (int i = 0; i < kSweepFramesPerLevel; ++i) AddRandomPose(builder, rng);
-  // Every random choice is drawn whatever the factor and level, so that all sweeps agree.
-  DrogueModel glossy = scenario.model;
-  RandomizeDrogueAppearance(rng, &glossy);
   constexpr double kExposureMs = 10;
   const double focal_px = rig.K1(0, 0);
-  for (ScenarioFrame& f : scenario.frames) {
-    const double direction = Uniform(rng, 0, 2 * CV_PI);
-    const Lighting sun = RandomSun(rng, false);
-    const BackgroundOptions sky = RandomSky(rng, false);
-    const double z_mm = CouplingCenterInLeftMm(scenario.model, f.pose).z;
-    if (name == "motion-blur" && level > 0) {
-      f.sensor.exposure_ms = kExposureMs;
-      f.sensor.exposure_subframes = 15;
-      const double speed_mm_per_s = level * z_mm / (focal_px * kExposureMs / 1000);
-      f.velocity_mm_per_s = speed_mm_per_s * cv::Vec3d(std::cos(direction), std::sin(direction), 0);
-    } else if (name == "defocus" && level > 0) {
-      f.sensor.focus_distance_mm = kSweepFocusDistanceMm;
-      f.sensor.aperture_mm = level / (focal_px * (1 / z_mm - 1 / kSweepFocusDistanceMm));
-    } else if (name == "noise") {
-      f.sensor.read_noise_gray = level;
-    } else if (name == "glare") {
-      f.lighting = sun;
-      f.background = sky;
-    } else if (name == "jpeg") {
-      f.sensor.jpeg_quality = static_cast<int>(level);
+  return BuildScenario("sweep-" + name, seed, rig, [&](Builder& b, std::mt19937_64& rng) {
+    // Every random choice is drawn whatever the factor and level, so that all sweeps agree.
+    for (int i = 0; i < kSweepFramesPerLevel; ++i) AddRandomPose(b, rng);
+    DrogueModel glossy = b.model();
+    RandomizeDrogueAppearance(rng, &glossy);
+    for (int i = 0; i < kSweepFramesPerLevel; ++i) {
+      ScenarioFrame& f = b.frame(i);
+      const double direction = Uniform(rng, 0, 2 * CV_PI);
+      const Lighting sun = RandomSun(rng, false);
+      const BackgroundOptions sky = RandomSky(rng, false);
+      const double z_mm = CouplingCenterInLeftMm(b.model(), f.pose).z;
+      if (name == "motion-blur" && level > 0) {
+        f.sensor.exposure_ms = kExposureMs;
+        f.sensor.exposure_subframes = 15;
+        const double speed_mm_per_s = level * z_mm / (focal_px * kExposureMs / 1000);
+        f.velocity_mm_per_s =
+            speed_mm_per_s * cv::Vec3d(std::cos(direction), std::sin(direction), 0);
+      } else if (name == "defocus" && level > 0) {
+        f.sensor.focus_distance_mm = kSweepFocusDistanceMm;
+        f.sensor.aperture_mm = level / (focal_px * (1 / z_mm - 1 / kSweepFocusDistanceMm));
+      } else if (name == "noise") {
+        f.sensor.read_noise_gray = level;
+      } else if (name == "glare") {
+        f.lighting = sun;
+        f.background = sky;
+      } else if (name == "jpeg") {
+        f.sensor.jpeg_quality = static_cast<int>(level);
+      }
     }
-  }
-  if (name == "glare") {
-    glossy.coupling_specular = level;
-    glossy.canopy_specular = 0.2 * level;
-    glossy.bore_depth_mm = 0;
-    scenario.model = glossy;
-  }
-  return scenario;
+    if (name == "glare") {
+      glossy.coupling_specular = level;
+      glossy.canopy_specular = 0.2 * level;
+      glossy.bore_depth_mm = 0;
+      b.model() = glossy;
+    }
+  });
 }
 
 namespace {
