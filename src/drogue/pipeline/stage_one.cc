@@ -99,6 +99,21 @@ std::optional<MotionPrediction> StageOne::Predict(cv::Size image_size) const {
   return predicted;
 }
 
+cv::Rect2d StageOne::SearchBox(const MotionPrediction& prediction,
+                               const CompensationOptions& compensation,
+                               cv::Size image_size) const {
+  const cv::Rect2d& outline = prediction.box_full_px;
+  const cv::Rect2d image(0, 0, image_size.width, image_size.height);
+  cv::Rect2d box = CompensateBox(compensation, outline & image, ResizeScale(outline.width),
+                                 image_size);
+  if (found_box_) {
+    const cv::Size2d size = found_box_->size_px * (found_box_->depth_mm / prediction.depth_mm);
+    const cv::Point2d center = (outline.tl() + outline.br()) / 2;
+    box |= cv::Rect2d(center - cv::Point2d(size.width, size.height) / 2, size) & image;
+  }
+  return box;
+}
+
 bool StageOne::Confirms(const MotionPrediction& prediction, const LocateResult& located) const {
   return located.success && located.center.outline_box_px &&
          predictor_.Confirms(prediction, located.center.center_px, located.center.outline_box_px);
@@ -110,10 +125,10 @@ LocatedFrame StageOne::Locate(const Locator& locator, const Dataset::Frame& fram
     if (!part.empty()) out.message += (out.message.empty() ? "" : "; ") + part;
   };
   double retry_ms = 0;
-  // `box`: the box stages 2-3 found the drogue in (none: lost). A measured outline starts
-  // the predictor's history; while it has one, frames without an outline (found the KCF
-  // way) continue it with `box`.
-  auto finish = [&](const std::optional<cv::Rect2d>& box) {
+  // `box`: the box stages 2-3 found the drogue in (none: lost), `detected` whether the
+  // detector gave it. A measured outline starts the predictor's history; while it has one,
+  // frames without an outline (found the KCF way) continue it with `box`.
+  auto finish = [&](const std::optional<cv::Rect2d>& box, bool detected = false) {
     if (retry_ms > 0) out.stage_one_ms.emplace_back("retry", retry_ms);
     depth_hint_mm_.reset();
     const CenterResult* center =
@@ -121,6 +136,11 @@ LocatedFrame StageOne::Locate(const Locator& locator, const Dataset::Frame& fram
             ? &out.located->center
             : nullptr;
     if (center) depth_hint_mm_ = center->center_in_left_mm->z;
+    if (!center) {
+      found_box_.reset();
+    } else if (detected) {
+      found_box_ = FoundBox{box->size(), *depth_hint_mm_};
+    }
     if (center && tracker_.tracking() && (center->outline_box_px || predictor_.HasHistory())) {
       predictor_.Measure({center->outline_box_px.value_or(*box), center->center_px,
                           *depth_hint_mm_});
@@ -131,7 +151,10 @@ LocatedFrame StageOne::Locate(const Locator& locator, const Dataset::Frame& fram
   };
   std::optional<LocateResult>& located = out.located;
   if (const std::optional<MotionPrediction> predicted = Predict(frame.left.size())) {
-    located = locator.Locate(frame.left, frame.right, predicted->box_full_px, predicted->depth_mm);
+    located = locator.Locate(
+        frame.left, frame.right,
+        SearchBox(*predicted, locator.options().compensation, frame.left.size()),
+        predicted->depth_mm);
     if (Confirms(*predicted, *located)) {
       const cv::Rect2d box = *located->center.outline_box_px;
       Timer timer;
@@ -165,7 +188,7 @@ LocatedFrame StageOne::Locate(const Locator& locator, const Dataset::Frame& fram
     located = locator.Locate(frame.left, frame.right, candidate.box_full_px);
     if (Verifies(candidate, located->success, located->center.confidence)) {
       note(Found(frame.left, candidate.box_full_px, located->center.outline_box_px));
-      return finish(candidate.box_full_px);
+      return finish(candidate.box_full_px, true);
     }
     if (located->success) {  // a weak candidate that stages 2-3 are not sure enough of
       located->success = false;

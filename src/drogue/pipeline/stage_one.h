@@ -14,7 +14,8 @@
 //
 // Tracking by measurement (track/motion_predictor.h): once the method has measured the
 // drogue's outline, the boxes, center points and depths of the last two frames predict this
-// frame's box, center and depth hint. Stages 2-3 run on the predicted box first; when they
+// frame's box, center and depth hint. Stages 2-3 run on the predicted box first, expanded
+// (SearchBox) so that an outline the ROI once cut is not measured cut again; when they
 // find the drogue where predicted and measure its outline at the predicted size, KCF does
 // not run: the tracker takes the measured outline box (DrogueTracker::Follow). Otherwise
 // the frame goes the KCF way as before (the predicted attempt is timed as "retry"): the
@@ -35,6 +36,7 @@
 #include "drogue/pipeline/box_source.h"
 #include "drogue/pipeline/locator.h"
 #include "drogue/track/motion_predictor.h"
+#include "drogue/track/resize.h"
 #include "drogue/track/tracker.h"
 
 namespace drogue {
@@ -88,6 +90,15 @@ class StageOne : public BoxSource {
   // not tracking, without measurements, with prediction off, or when less of the box than
   // the tracker's min_inside_fraction is inside an image of `image_size`.
   std::optional<MotionPrediction> Predict(cv::Size image_size) const;
+  // The box stages 2-3 search for the predicted drogue: the predicted outline box expanded by
+  // the paper's compensation (section 3.2; the Locator adds its own on top), and at least
+  // the size of the last box found by detection or KCF, scaled to the predicted depth,
+  // about the predicted box's center; clipped to an image of `image_size`. A measured
+  // outline box is the rim's image only where the ROI leaves room around it: in a ROI cut
+  // to the outline, the outline fit takes an inner edge (the rim ring's), and a box that
+  // follows it would stay cut.
+  cv::Rect2d SearchBox(const MotionPrediction& prediction, const CompensationOptions& compensation,
+                       cv::Size image_size) const;
   // Whether stages 2-3's result on the predicted box confirms the prediction: the drogue
   // found where predicted, its outline measured at the predicted size.
   bool Confirms(const MotionPrediction& prediction, const LocateResult& located) const;
@@ -111,6 +122,13 @@ class StageOne : public BoxSource {
   DrogueTracker tracker_;
   MotionPredictor predictor_;
   std::optional<double> depth_hint_mm_;  // the last frame's center depth, while it is found
+  // The last box that detection or KCF gave and stages 2-3 verified, and the drogue's
+  // center depth in that frame (SearchBox).
+  struct FoundBox {
+    cv::Size2d size_px;
+    double depth_mm = 0;
+  };
+  std::optional<FoundBox> found_box_;
 };
 
 }  // namespace drogue

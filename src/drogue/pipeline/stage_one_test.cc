@@ -18,6 +18,8 @@ constexpr double kSizeTolerancePx = 8;
 // at 2 m) of a motion that is constant in 3D, nearly so in the image (perspective).
 constexpr double kPredictedDepthToleranceMm = 5;
 constexpr double kPredictedCenterTolerancePx = 1;
+// The compensation of a box about 300 px wide, both sides: resize_scale 2 x 5 px each.
+constexpr double kCompensationPx = 2 * 2 * 5;
 
 DetectorScene Scene() { return RenderDetectorScene({}, true, true, kHeldOutSeed, 0); }
 
@@ -118,6 +120,17 @@ TEST(StageOne, FollowsAConstantMotionByPredictionAndFallsBackToKcfAndDetection) 
       EXPECT_NEAR(predicted->center_px.x, next.x, kPredictedCenterTolerancePx) << f.frame.id;
       EXPECT_NEAR(predicted->center_px.y, next.y, kPredictedCenterTolerancePx) << f.frame.id;
       EXPECT_NEAR(predicted->depth_mm, f.truth.center_in_left_mm.z - 10, kPredictedDepthToleranceMm);
+      // The searched box: the predicted outline box with the compensation around it, and
+      // at least frame 0's detected box (the box stages 2-3 started from) at the new depth.
+      const cv::Rect2d search =
+          stage_one.SearchBox(*predicted, locator.options().compensation, f.frame.left.size());
+      const cv::Rect2d compensated = CompensateBox(
+          locator.options().compensation, predicted->box_full_px,
+          ResizeScale(predicted->box_full_px.width), f.frame.left.size());
+      EXPECT_EQ(search & compensated, compensated) << f.frame.id;
+      const double scale = located[0].located->center.center_in_left_mm->z / predicted->depth_mm;
+      EXPECT_GE(search.width, scale * (located[0].located->roi_box_raw_px.width - kCompensationPx))
+          << f.frame.id;
     }
   }
   // Frame 0 detects. Frame 1: no prediction yet, KCF tracks. Frame 2: the prediction is
