@@ -92,11 +92,11 @@ class StageOne : public BoxSource {
   std::optional<MotionPrediction> Predict(cv::Size image_size) const;
   // The box stages 2-3 search for the predicted drogue: the predicted outline box expanded by
   // the paper's compensation (section 3.2; the Locator adds its own on top), and at least
-  // the size of the last box found by detection or KCF, scaled to the predicted depth,
-  // about the predicted box's center; clipped to an image of `image_size`. A measured
-  // outline box is the rim's image only where the ROI leaves room around it: in a ROI cut
-  // to the outline, the outline fit takes an inner edge (the rim ring's), and a box that
-  // follows it would stay cut.
+  // the size of the last box the detector found (a KCF box may be cut too), scaled to the
+  // predicted depth, about the predicted box's center; clipped to an image of `image_size`.
+  // A measured outline box is the rim's image only where the ROI leaves room around it: in a
+  // ROI cut to the outline, the outline fit takes an inner edge (the rim ring's), and a box
+  // that follows it would stay cut.
   cv::Rect2d SearchBox(const MotionPrediction& prediction, const CompensationOptions& compensation,
                        cv::Size image_size) const;
   // Whether stages 2-3's result on the predicted box confirms the prediction: the drogue
@@ -122,7 +122,7 @@ class StageOne : public BoxSource {
   DrogueTracker tracker_;
   MotionPredictor predictor_;
   std::optional<double> depth_hint_mm_;  // the last frame's center depth, while it is found
-  // The last box that detection or KCF gave and stages 2-3 verified, and the drogue's
+  // The last box that detection gave and stages 2-3 verified, and the drogue's
   // center depth in that frame (SearchBox).
   struct FoundBox {
     cv::Size2d size_px;
