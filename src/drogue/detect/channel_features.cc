@@ -79,15 +79,25 @@ Channels ComputeChannels(const cv::Mat& gray8, int grid_px) {
     const float* gy_row = gy.ptr<float>(y);
     const float* m_row = magnitude.ptr<float>(y);
     for (int x = 0; x < gray.cols; ++x) bins[x] = BinAwayFromEdges(gx_row[x], gy_row[x]);
+    for (int x = 0; x < gray.cols; ++x) {
+      // (A pixel without gradient adds 0 to any bin.)
+      if (bins[x] == kNearEdge) bins[x] = m_row[x] == 0 ? 0 : AtanOrientationBin(gx_row[x], gy_row[x]);
+    }
     float* sum_rows[kNumChannels];
     for (int c = 0; c < kNumChannels; ++c) sum_rows[c] = sums[c].ptr<float>(y / g);
-    for (int u = 0, x = 0; u < blocks.width; ++u) {
-      for (int k = 0; k < g; ++k, ++x) {
-        sum_rows[0][u] += gray_row[x];
-        sum_rows[1][u] += m_row[x];
-        if (m_row[x] == 0) continue;  // (every bin's sum stays the same)
-        const int bin = bins[x] == kNearEdge ? AtanOrientationBin(gx_row[x], gy_row[x]) : bins[x];
-        sum_rows[2 + bin][u] += m_row[x];
+    // Each block's sums take its pixels in order; an orientation plane takes 0 from the
+    // pixels of the other bins, which leaves it as it is (sums of values >= 0), so every
+    // plane is one loop over the row without a dependence through memory.
+    for (int k = 0; k < g; ++k) {
+      for (int u = 0; u < blocks.width; ++u) {
+        sum_rows[0][u] += gray_row[u * g + k];
+        sum_rows[1][u] += m_row[u * g + k];
+      }
+      for (int bin = 0; bin < kNumOrientations; ++bin) {
+        float* sum_row = sum_rows[2 + bin];
+        for (int u = 0; u < blocks.width; ++u) {
+          sum_row[u] += bins[u * g + k] == bin ? m_row[u * g + k] : 0.f;
+        }
       }
     }
   }
@@ -95,10 +105,13 @@ Channels ComputeChannels(const cv::Mat& gray8, int grid_px) {
   const cv::Rect cells(0, 0, (gray.cols - kCellPx) / g + 1, (gray.rows - kCellPx) / g + 1);
   Channels channels;
   channels.grid_px = g;
-  for (const cv::Mat& sum : sums) {
+  cv::Mat buffer(kNumChannels * cells.height, cells.width, CV_32F);
+  for (int c = 0; c < kNumChannels; ++c) {
     cv::Mat cell_sums;
-    cv::boxFilter(sum, cell_sums, CV_32F, {n, n}, {0, 0}, false, cv::BORDER_CONSTANT);
-    channels.planes.push_back(cell_sums(cells) * (1.0 / (kCellPx * kCellPx)));
+    cv::boxFilter(sums[c], cell_sums, CV_32F, {n, n}, {0, 0}, false, cv::BORDER_CONSTANT);
+    cv::Mat plane = buffer.rowRange(c * cells.height, (c + 1) * cells.height);
+    cell_sums(cells).convertTo(plane, CV_32F, 1.0 / (kCellPx * kCellPx));
+    channels.planes.push_back(plane);
   }
   return channels;
 }
@@ -114,19 +127,17 @@ void WindowFeatures(const Channels& channels, int x0, int y0, float* features) {
   }
 }
 
-FeatureLayout MakeFeatureLayout(const Channels& channels) {
+std::vector<int> FeatureOffsets(const Channels& channels) {
   const int stride = static_cast<int>(channels.planes[0].step1());
+  const int plane_size = channels.planes[0].rows * stride;
   const int step = kCellPx / channels.grid_px;
-  FeatureLayout layout;
+  std::vector<int> offsets;
   for (int c = 0; c < kNumChannels; ++c) {
     for (int i = 0; i < kCells; ++i) {
-      for (int j = 0; j < kCells; ++j) {
-        layout.channel.push_back(c);
-        layout.offset.push_back(i * step * stride + j * step);
-      }
+      for (int j = 0; j < kCells; ++j) offsets.push_back(c * plane_size + i * step * stride + j * step);
     }
   }
-  return layout;
+  return offsets;
 }
 
 }  // namespace drogue

@@ -27,7 +27,9 @@ constexpr int kNumFeatures = kNumChannels * kCells * kCells;
 // The cell means of the kNumChannels channels of an image at every grid_px-th pixel: element
 // (u, v) of a plane (CV_32FC1, all of one size) is the mean of that channel over the cell
 // [u g, u g + kCellPx) × [v g, v g + kCellPx), g = grid_px, for every such cell inside the
-// image. A scan with a window step that is a multiple of g needs no other cells.
+// image. A scan with a window step that is a multiple of g needs no other cells. The planes
+// are consecutive row blocks of one continuous buffer (plane c starts c × its rows × cols
+// floats after plane 0), so one offset from plane 0 reaches any channel.
 struct Channels {
   int grid_px = 1;
   std::vector<cv::Mat> planes;
@@ -46,12 +48,8 @@ int OrientationBin(float gx, float gy);
 // y0 + i * kCellPx). The window must lie inside the image.
 void WindowFeatures(const Channels& channels, int x0, int y0, float* features);
 
-// Offsets of every feature from the window's upper-left element in the planes of `channels`,
-// and its channel: for scanning without copying features.
-struct FeatureLayout {
-  std::vector<int> channel;
-  std::vector<int> offset;
-};
-FeatureLayout MakeFeatureLayout(const Channels& channels);
+// The offset of every feature from the window's upper-left element of plane 0 of `channels`
+// (into the planes' one buffer): for scanning without copying features.
+std::vector<int> FeatureOffsets(const Channels& channels);
 
 }  // namespace drogue

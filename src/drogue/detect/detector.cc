@@ -112,17 +112,14 @@ std::vector<Detection> ScanImage(const BoostedModel& model, const DetectorOption
   int scanned = 0;
   for (const ScanLevel& level : MakeScanPyramid(options, gray)) {
     const Channels channels = ComputeChannels(level.image, grid_px);
-    const FeatureLayout layout = MakeFeatureLayout(channels);
+    const std::vector<int> offsets = FeatureOffsets(channels);
     const int stride = static_cast<int>(channels.planes[0].step1());
-    std::vector<const float*> planes;
-    for (const cv::Mat& plane : channels.planes) planes.push_back(plane.ptr<float>());
+    const float* data = channels.planes[0].ptr<float>();
     for (int y0 = 0; y0 + kWindowPx <= level.image.rows; y0 += options.stride_px) {
       for (int x0 = 0; x0 + kWindowPx <= level.image.cols; x0 += options.stride_px) {
         ++scanned;
-        const int base = y0 / grid_px * stride + x0 / grid_px;
-        const auto feature = [&](int f_index) {
-          return planes[layout.channel[f_index]][base + layout.offset[f_index]];
-        };
+        const float* window = data + y0 / grid_px * stride + x0 / grid_px;
+        const auto feature = [&](int f_index) { return window[offsets[f_index]]; };
         float score = 0;
         if (!model.Score(feature, &score) || score < options.score_threshold) continue;
         detections.push_back(

@@ -33,7 +33,9 @@ struct DetectorOptions {
   // The trained model; "" = the committed one (DefaultDetectorModelPath()).
   std::string model_path;
   int resize_scale = 4;          // reduction of the image before the scan (eq. 1), factor
-  double min_box_px = 120;       // smallest outline box side searched, full px (≈ 5.6 m)
+  // Smallest outline box side searched, full px: ≈ 4.7 m, one pyramid level beyond the 1-4 m
+  // working range (a drogue at 4 m is ≈ 168 px).
+  double min_box_px = 142.7;
   double max_box_px = 900;       // largest outline box side searched, full px (≈ 0.75 m)
   double scale_step = 1.1892;    // size ratio of consecutive pyramid levels (2^(1/4))
   int stride_px = 2;             // window step, pyramid-level px

@@ -123,11 +123,41 @@ void Run(const TrainDetectorArgs& args) {
            {"training_photo_false_positives_per_image",
             m.training_photo_false_positives_per_image}});
     }
+    // The suites' frames, each suite apart: its figures and the frames it missed.
+    nlohmann::json suites = nlohmann::json::object();
+    for (const std::string& suite : args.evaluation.suites) {
+      nlohmann::json suite_metrics = nlohmann::json::array();
+      for (double threshold : thresholds) {
+        const DetectorMetrics m = MetricsAt(e, threshold, args.evaluation.min_iou, suite);
+        suite_metrics.push_back({{"score_threshold", threshold},
+                                 {"default", threshold == default_threshold},
+                                 {"drogue_frames", m.drogue_renders},
+                                 {"true_positives", m.true_positives},
+                                 {"false_positives", m.false_positives},
+                                 {"recall", m.recall},
+                                 {"precision", m.precision},
+                                 {"best_detection_recall", m.best_detection_recall},
+                                 {"mean_matched_iou", m.mean_matched_iou}});
+      }
+      nlohmann::json missed = nlohmann::json::array();
+      for (const EvaluatedImage& image : e.images) {
+        if (image.set != suite || image.kind != EvaluatedImage::Kind::kDrogueRender) continue;
+        bool found = false;
+        for (size_t k = 0; k < image.scores.size(); ++k) {
+          found |= image.scores[k] >= default_threshold && image.ious[k] >= args.evaluation.min_iou;
+        }
+        if (!found) missed.push_back(image.name);
+      }
+      suites[suite] = {{"seeds", {args.evaluation.suite_seed,
+                                  args.evaluation.suite_seed + args.evaluation.suite_seeds - 1}},
+                       {"metrics", suite_metrics},
+                       {"missed_at_default_threshold", missed}};
+    }
     nlohmann::json photo_false_positives = nlohmann::json::object();
     for (const EvaluatedImage& image : e.images) {
       const auto count = std::count_if(image.scores.begin(), image.scores.end(),
                                        [&](double s) { return s >= default_threshold; });
-      if (image.kind != EvaluatedImage::Kind::kDrogueRender && count > 0) {
+      if (image.set.empty() && image.kind != EvaluatedImage::Kind::kDrogueRender && count > 0) {
         photo_false_positives[image.name] = count;
       }
     }
@@ -136,6 +166,7 @@ void Run(const TrainDetectorArgs& args) {
         {"seed", args.evaluation.seed},
         {"min_iou", args.evaluation.min_iou},
         {"metrics", metrics},
+        {"suites", suites},
         {"false_positives_at_default_threshold", photo_false_positives},
         {"mean_detect_ms", e.mean_detect_ms},
         {"max_detect_ms", e.max_detect_ms}};
@@ -156,6 +187,7 @@ void AddTrainDetectorCommand(CLI::App& app) {
       "light, sensor and backgrounds; negatives: renders without it, background windows and "
       "opencv-doc photographs, plus hard negatives mined by bootstrapping. The evaluation "
       "uses held-out seeds, poses and backgrounds (recall and precision at IoU >= 0.5), "
+      "the frames of the realistic and hard scenarios at held-out seeds (each apart), "
       "counts false positives on every opencv-doc photograph, and times detection and "
       "tracking per 1936x1456 frame. Prints one JSON object.");
   cmd->add_option("--out", args->out, "Where to write the model (.yaml or .yaml.gz)");
@@ -191,6 +223,17 @@ void AddTrainDetectorCommand(CLI::App& app) {
                   "Held-out renders without the drogue")
       ->check(IntegerIn(0, kMaxRenders))
       ->capture_default_str();
+  cmd->add_option("--suites", args->evaluation.suites,
+                  "Named scenarios whose frames are evaluated, each apart ('' = none)")
+      ->delimiter(',')
+      ->capture_default_str();
+  cmd->add_option("--suite-seed", args->evaluation.suite_seed,
+                  "First seed of the suites' renders")
+      ->check(SeedFlag())
+      ->capture_default_str();
+  cmd->add_option("--suite-seeds", args->evaluation.suite_seeds, "Seeds per suite")
+      ->check(IntegerIn(0, kMaxRenders))
+      ->capture_default_str();
   cmd->add_option("--photos", args->evaluation.photo_dir,
                   "Directory of photographs without a drogue ('' = none)")
       ->capture_default_str();
@@ -203,7 +246,11 @@ void AddTrainDetectorCommand(CLI::App& app) {
                   "Frames of the 'sequence' scenario for the tracking time (0 = skip)")
       ->check(IntegerIn(0, kMaxRenders))
       ->capture_default_str();
-  cmd->callback([args] { Run(*args); });
+  cmd->callback([args] {
+    std::vector<std::string>& suites = args->evaluation.suites;
+    suites.erase(std::remove(suites.begin(), suites.end(), ""), suites.end());
+    Run(*args);
+  });
 }
 
 }  // namespace drogue

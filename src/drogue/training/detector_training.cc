@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <random>
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -10,6 +11,8 @@
 #include "drogue/detect/channel_features.h"
 #include "drogue/sim/drogue_model.h"
 #include "drogue/sim/renderer.h"
+#include "drogue/sim/scenario.h"
+#include "drogue/sim/scenario_library.h"
 #include "drogue/sim/sensor.h"
 #include "drogue/util/error.h"
 #include "drogue/util/image.h"
@@ -84,6 +87,8 @@ void SceneOptions::Check() const {
              "SceneOptions.max_attitude_deg must be in [0, 80)");
   CheckInput(supersampling >= 1 && supersampling <= 16,
              "SceneOptions.supersampling must be in [1, 16]");
+  CheckInput(appearance_fraction >= 0 && appearance_fraction <= 1,
+             "SceneOptions.appearance_fraction must be in [0, 1]");
 }
 
 DetectorScene RenderDetectorScene(const SceneOptions& options, bool with_drogue, bool held_out,
@@ -91,8 +96,15 @@ DetectorScene RenderDetectorScene(const SceneOptions& options, bool with_drogue,
   options.Check();
   static const StereoRig rig = PaperRig();
   cv::RNG rng(Mix(Mix(seed, held_out ? 2 : 1), static_cast<std::uint64_t>(index)));
+  // The randomized appearance draws from a stream of its own: the other draws stay those of
+  // a scene without it.
+  std::mt19937_64 appearance_rng(Mix(Mix(seed, held_out ? 9 : 8), static_cast<std::uint64_t>(index)));
+  const bool randomized = options.appearance_fraction > 0 &&
+                          std::uniform_real_distribution<double>(0, 1)(appearance_rng) <
+                              options.appearance_fraction;
   DrogueModel model;
   model.texture_seed = rng.next();
+  if (randomized) RandomizeDrogueAppearance(appearance_rng, &model);
 
   const std::vector<std::string>& photos = held_out ? HeldOutBackgrounds() : TrainingPhotos();
   BackgroundOptions background;
@@ -133,11 +145,28 @@ DetectorScene RenderDetectorScene(const SceneOptions& options, bool with_drogue,
       }
     }
   }
+  DetectorScene scene;
+  if (randomized) {
+    // One frame of a scenario, rendered as the `realistic` one is (motion blur, defocus).
+    Scenario scenario;
+    scenario.rig = rig;
+    scenario.model = model;
+    scenario.render.supersampling = options.supersampling;
+    scenario.seed = Mix(Mix(seed, held_out ? 7 : 5), static_cast<std::uint64_t>(index));
+    ScenarioFrame& frame = scenario.frames.emplace_back();
+    frame.drogue_visible = pose.has_value();
+    if (pose) frame.pose = *pose;
+    RandomizeAppearance(appearance_rng, &frame);
+    if (frame.background.type != "sky") frame.background = background;  // this set's photos
+    const StereoFrame rendered = RenderScenarioFrame(scenario, 0);
+    scene.left_gray_full = rendered.left;
+    if (with_drogue) scene.box_full_px = rendered.box_left_px;
+    return scene;
+  }
   RenderOptions render;
   render.supersampling = options.supersampling;
   const StereoFrame frame =
       RenderStereo(render, rig, model, pose, MakeBackground(background), lighting);
-  DetectorScene scene;
   scene.left_gray_full = ApplySensor(sensor, frame.left_radiance, Camera::kLeft,
                                      Mix(seed, held_out ? 7 : 5), index);
   if (with_drogue) scene.box_full_px = frame.box_left_px;
@@ -304,6 +333,12 @@ void DetectorEvaluationOptions::Check() const {
   CheckInput(negative_renders >= 0, "DetectorEvaluationOptions.negative_renders must be >= 0");
   CheckInput(min_iou > 0 && min_iou <= 1, "DetectorEvaluationOptions.min_iou must be in (0, 1]");
   CheckInput(photo_scale >= 1, "DetectorEvaluationOptions.photo_scale must be >= 1");
+  CheckInput(suite_seeds >= 0, "DetectorEvaluationOptions.suite_seeds must be >= 0");
+  const std::vector<std::string> names = NamedScenarioNames();
+  for (const std::string& suite : suites) {
+    CheckInput(std::find(names.begin(), names.end(), suite) != names.end(),
+               "DetectorEvaluationOptions.suites: unknown scenario '" + suite + "'");
+  }
 }
 
 DetectorEvaluation EvaluateDetector(const DetectorEvaluationOptions& options,
@@ -311,8 +346,9 @@ DetectorEvaluation EvaluateDetector(const DetectorEvaluationOptions& options,
   options.Check();
   DetectorEvaluation evaluation;
   const auto record = [&](EvaluatedImage::Kind kind, const std::string& name,
-                          const DetectionResult& result, const std::optional<cv::Rect2d>& box) {
-    EvaluatedImage image{kind, name, {}, {}};
+                          const DetectionResult& result, const std::optional<cv::Rect2d>& box,
+                          const std::string& set = "") {
+    EvaluatedImage image{kind, name, set, {}, {}};
     for (const Detection& d : result.detections) {
       image.scores.push_back(d.score);
       image.ious.push_back(box ? IntersectionOverUnion(d.box_full_px, *box) : 0.0);
@@ -337,6 +373,27 @@ DetectorEvaluation EvaluateDetector(const DetectorEvaluationOptions& options,
       progress.Update(i + 1);
     }
     evaluation.mean_detect_ms = total > 0 ? total_ms / total : 0;
+  }
+  for (const std::string& suite : options.suites) {
+    std::vector<Scenario> scenarios;
+    int total = 0;
+    for (int k = 0; k < options.suite_seeds; ++k) {
+      scenarios.push_back(MakeNamedScenario(suite, options.suite_seed + k));
+      total += static_cast<int>(scenarios.back().frames.size());
+    }
+    Progress progress("detector: evaluating on " + suite, total);
+    int done = 0;
+    for (const Scenario& scenario : scenarios) {
+      for (int i = 0; i < static_cast<int>(scenario.frames.size()); ++i) {
+        const StereoFrame frame = RenderScenarioFrame(scenario, i);
+        const bool with_drogue = scenario.frames[i].drogue_visible;
+        record(with_drogue ? EvaluatedImage::Kind::kDrogueRender : EvaluatedImage::Kind::kEmptyRender,
+               suite + " seed " + std::to_string(scenario.seed) + " frame " + std::to_string(i),
+               detector.Detect(frame.left),
+               with_drogue ? std::optional<cv::Rect2d>(frame.box_left_px) : std::nullopt, suite);
+        progress.Update(++done);
+      }
+    }
   }
   if (!options.photo_dir.empty()) {
     std::vector<std::string> names;
@@ -371,13 +428,14 @@ DetectorEvaluation EvaluateDetector(const DetectorEvaluationOptions& options,
 }
 
 DetectorMetrics MetricsAt(const DetectorEvaluation& evaluation, double score_threshold,
-                          double min_iou) {
+                          double min_iou, const std::string& set) {
   using Kind = EvaluatedImage::Kind;
   DetectorMetrics m;
   m.score_threshold = score_threshold;
   int best_matched = 0, empty_fp = 0, held_out_fp = 0, training_fp = 0;
   double iou_sum = 0;
   for (const EvaluatedImage& image : evaluation.images) {
+    if (image.set != set) continue;
     int kept = 0;
     bool matched = false;
     for (size_t k = 0; k < image.scores.size(); ++k) {

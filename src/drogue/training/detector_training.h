@@ -5,7 +5,11 @@
 //   distance min..max_distance_mm, lateral position anywhere the whole drogue stays inside
 //   both images, yaw/pitch up to ±max_attitude_deg, any roll, random lighting, sensor blur,
 //   noise and gain, drogue texture and a background from TrainingPhotos() or a procedural
-//   texture. From each render's reduced left image, `jitters` crops of the
+//   texture; a fraction `appearance_fraction` of the renders (and of the renders without the
+//   drogue) instead draws the appearance of the `realistic` scenario (sim/scenario_library.h:
+//   a randomized drogue, the sun behind or ahead, a sky with clouds and the tanker's
+//   underside, or a photo; gains, vignetting, motion and defocus blur, JPEG), its photos
+//   replaced by those above. From each render's reduced left image, `jitters` crops of the
 //   outline box with small random shifts and scale changes, each also mirrored;
 // - negatives: renders without the drogue, windows of the positive renders away from the
 //   drogue (IoU <= kNegativeIou: background and badly placed windows), and the opencv-doc
@@ -40,6 +44,7 @@ struct SceneOptions {
   double max_distance_mm = 4000;
   double max_attitude_deg = 15;       // yaw and pitch range, ± degrees
   int supersampling = 2;              // renderer rays per pixel side in the drogue's box
+  double appearance_fraction = 0;     // scenes with the randomized appearance, fraction
 
   void Check() const;
 };
@@ -50,9 +55,10 @@ struct DetectorScene {
   std::optional<cv::Rect2d> box_full_px;  // none without the drogue
 };
 
-// Scene `index` of the stream keyed by (seed, held_out): training scenes draw backgrounds
-// from TrainingPhotos(), held-out ones from HeldOutBackgrounds(), both sometimes a
-// procedural texture (of other seeds). Deterministic.
+// Scene `index` of the stream keyed by (seed, held_out): training scenes draw photo
+// backgrounds from TrainingPhotos(), held-out ones from HeldOutBackgrounds(), both sometimes
+// a procedural texture (of other seeds); randomized-appearance scenes also a sky.
+// Deterministic.
 DetectorScene RenderDetectorScene(const SceneOptions& options, bool with_drogue, bool held_out,
                                   std::uint64_t seed, int index);
 
@@ -65,7 +71,8 @@ void CropWindowFeatures(const cv::Mat& gray, cv::Point2d center_px, double objec
 
 struct DetectorTrainingOptions {
   std::uint64_t seed = 1;             // seed of every random draw
-  SceneOptions scenes;
+  // Distances 1.5-4 m, attitude +-15 deg, supersampling 2, half the scenes randomized.
+  SceneOptions scenes{1500, 4000, 15, 2, 0.5};
   int positive_renders = 200;         // renders with the drogue, count
   int negative_renders = 16;          // renders without the drogue, count
   int jitters = 3;                    // crops per positive render (each also mirrored)
@@ -107,6 +114,12 @@ struct DetectorEvaluationOptions {
   int photo_scale = 4;                // photos are enlarged by this (nearest) before Detect,
                                       // so that at resize_scale 4 the detector scans the
                                       // photo's own pixels, factor
+  // Named scenarios (sim/scenario_library.h) whose every frame is also evaluated, each
+  // reported apart: rendered with the seeds suite_seed .. suite_seed + suite_seeds - 1 (no
+  // training draws a named scenario).
+  std::vector<std::string> suites = {"realistic", "hard"};
+  std::uint64_t suite_seed = 1000003;
+  int suite_seeds = 2;                // seeds per suite, count
 
   void Check() const;
 };
@@ -115,7 +128,8 @@ struct DetectorEvaluationOptions {
 struct EvaluatedImage {
   enum class Kind { kDrogueRender, kEmptyRender, kHeldOutPhoto, kTrainingPhoto };
   Kind kind = Kind::kDrogueRender;
-  std::string name;                   // photo file name, or "render N"
+  std::string name;                   // photo file name, "render N", or "SUITE seed S frame N"
+  std::string set;                    // the suite of a suite frame, else ""
   std::vector<double> scores;         // of the detections, best first
   std::vector<double> ious;           // IoU of each with the drogue's box (0 without one)
 };
@@ -126,13 +140,15 @@ struct DetectorEvaluation {
   double max_detect_ms = 0;
 };
 
-// Runs `detector` on held-out renders and on every photograph (*.jpg, *.png) of photo_dir
-// (none contains a drogue: every detection there is a false positive). Progress on stderr.
+// Runs `detector` on held-out renders, on the suites' frames and on every photograph (*.jpg,
+// *.png) of photo_dir (none contains a drogue: every detection there is a false positive).
+// Progress on stderr.
 DetectorEvaluation EvaluateDetector(const DetectorEvaluationOptions& options,
                                     const Detector& detector);
 
-// The figures of an evaluation for detections scoring >= score_threshold (at or above the
-// detector's own threshold). A drogue render is a true positive when a detection has
+// The figures of an evaluation's images of `set` ("": the held-out scenes and the photos,
+// else a suite) for detections scoring >= score_threshold (at or above the detector's own
+// threshold). A drogue render is a true positive when a detection has
 // IoU >= min_iou with its box (the first such detection); every other detection is a false
 // positive.
 struct DetectorMetrics {
@@ -152,6 +168,6 @@ struct DetectorMetrics {
   double training_photo_false_positives_per_image = 0;
 };
 DetectorMetrics MetricsAt(const DetectorEvaluation& evaluation, double score_threshold,
-                          double min_iou);
+                          double min_iou, const std::string& set = "");
 
 }  // namespace drogue

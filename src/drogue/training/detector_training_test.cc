@@ -50,5 +50,37 @@ TEST(RenderDetectorScene, KeepsTheDrogueInsideAndSeparatesHeldOutScenes) {
   EXPECT_THROW(RenderDetectorScene(options, true, false, 1, 0), InputError);
 }
 
+TEST(RenderDetectorScene, DrawsTheRandomizedAppearanceDeterministically) {
+  SceneOptions options;
+  options.supersampling = 1;
+  const DetectorScene plain = RenderDetectorScene(options, true, false, 3, 1);
+  options.appearance_fraction = 1;
+  const DetectorScene first = RenderDetectorScene(options, true, false, 3, 1);
+  const DetectorScene second = RenderDetectorScene(options, true, false, 3, 1);
+  ASSERT_TRUE(first.box_full_px && plain.box_full_px);
+  EXPECT_EQ(cv::norm(first.left_gray_full, second.left_gray_full, cv::NORM_INF), 0);
+  EXPECT_GT(cv::norm(first.left_gray_full, plain.left_gray_full, cv::NORM_L1), 0);
+  const cv::Rect2d image(0, 0, 1936, 1456);
+  EXPECT_EQ((*first.box_full_px & image), *first.box_full_px);
+  options.appearance_fraction = 1.5;
+  EXPECT_THROW(RenderDetectorScene(options, true, false, 3, 1), InputError);
+}
+
+TEST(EvaluateDetector, ReportsEachSuiteApart) {
+  DetectorEvaluationOptions options;
+  options.positive_renders = 0;
+  options.negative_renders = 0;
+  options.suites = {"smoke"};  // 2 frames of a frontal drogue near 2 m
+  options.suite_seeds = 1;
+  const DetectorEvaluation evaluation = EvaluateDetector(options, *CreateDetector({}));
+  ASSERT_EQ(evaluation.images.size(), 2u);
+  const DetectorMetrics smoke = MetricsAt(evaluation, 20, 0.5, "smoke");
+  EXPECT_EQ(smoke.drogue_renders, 2);
+  EXPECT_EQ(smoke.true_positives, 2);  // the committed model finds both
+  EXPECT_EQ(MetricsAt(evaluation, 20, 0.5).drogue_renders, 0);
+  options.suites = {"no-such-suite"};
+  EXPECT_THROW(options.Check(), InputError);
+}
+
 }  // namespace
 }  // namespace drogue
