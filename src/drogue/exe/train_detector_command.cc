@@ -101,44 +101,36 @@ void Run(const TrainDetectorArgs& args) {
     detector_options.score_threshold = thresholds.front();  // the others filter its output
     const std::unique_ptr<Detector> detector = CreateDetector(detector_options);
     const DetectorEvaluation e = EvaluateDetector(args.evaluation, *detector);
+    // The figures on drogue renders at one threshold (of a suite, or of the held-out scenes).
+    const auto render_metrics = [&](double threshold, const std::string& set) {
+      const DetectorMetrics m = MetricsAt(e, threshold, args.evaluation.min_iou, set);
+      nlohmann::json j = {{"score_threshold", threshold},
+                          {"default", threshold == default_threshold},
+                          {"drogue_renders", m.drogue_renders},
+                          {"true_positives", m.true_positives},
+                          {"false_positives", m.false_positives},
+                          {"recall", m.recall},
+                          {"precision", m.precision},
+                          {"best_detection_recall", m.best_detection_recall},
+                          {"mean_matched_iou", m.mean_matched_iou}};
+      return std::make_pair(j, m);
+    };
     nlohmann::json metrics = nlohmann::json::array();
     for (double threshold : thresholds) {
-      const DetectorMetrics m = MetricsAt(e, threshold, args.evaluation.min_iou);
-      metrics.push_back(
-          {{"score_threshold", threshold},
-           {"default", threshold == default_threshold},
-           {"drogue_renders", m.drogue_renders},
-           {"true_positives", m.true_positives},
-           {"false_positives", m.false_positives},
-           {"recall", m.recall},
-           {"precision", m.precision},
-           {"best_detection_recall", m.best_detection_recall},
-           {"mean_matched_iou", m.mean_matched_iou},
-           {"empty_renders", m.empty_renders},
-           {"empty_render_false_positives_per_image", m.empty_render_false_positives_per_image},
-           {"held_out_photos", m.held_out_photos},
-           {"held_out_photo_false_positives_per_image",
-            m.held_out_photo_false_positives_per_image},
-           {"training_photos", m.training_photos},
-           {"training_photo_false_positives_per_image",
-            m.training_photo_false_positives_per_image}});
+      auto [j, m] = render_metrics(threshold, "");
+      j["empty_renders"] = m.empty_renders;
+      j["empty_render_false_positives_per_image"] = m.empty_render_false_positives_per_image;
+      j["held_out_photos"] = m.held_out_photos;
+      j["held_out_photo_false_positives_per_image"] = m.held_out_photo_false_positives_per_image;
+      j["training_photos"] = m.training_photos;
+      j["training_photo_false_positives_per_image"] = m.training_photo_false_positives_per_image;
+      metrics.push_back(j);
     }
     // The suites' frames, each suite apart: its figures and the frames it missed.
     nlohmann::json suites = nlohmann::json::object();
     for (const std::string& suite : args.evaluation.suites) {
       nlohmann::json suite_metrics = nlohmann::json::array();
-      for (double threshold : thresholds) {
-        const DetectorMetrics m = MetricsAt(e, threshold, args.evaluation.min_iou, suite);
-        suite_metrics.push_back({{"score_threshold", threshold},
-                                 {"default", threshold == default_threshold},
-                                 {"drogue_frames", m.drogue_renders},
-                                 {"true_positives", m.true_positives},
-                                 {"false_positives", m.false_positives},
-                                 {"recall", m.recall},
-                                 {"precision", m.precision},
-                                 {"best_detection_recall", m.best_detection_recall},
-                                 {"mean_matched_iou", m.mean_matched_iou}});
-      }
+      for (double threshold : thresholds) suite_metrics.push_back(render_metrics(threshold, suite).first);
       nlohmann::json missed = nlohmann::json::array();
       for (const EvaluatedImage& image : e.images) {
         if (image.set != suite || image.kind != EvaluatedImage::Kind::kDrogueRender) continue;

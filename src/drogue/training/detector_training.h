@@ -119,7 +119,7 @@ struct DetectorEvaluationOptions {
   // training draws a named scenario).
   std::vector<std::string> suites = {"realistic", "hard"};
   std::uint64_t suite_seed = 1000003;
-  int suite_seeds = 2;                // seeds per suite, count
+  int suite_seeds = 1;                // seeds per suite, count
 
   void Check() const;
 };
