@@ -194,6 +194,11 @@ void AddTrainDetectorCommand(CLI::App& app) {
                   "Training renders without the drogue")
       ->check(IntegerIn(0, kMaxRenders))
       ->capture_default_str();
+  cmd->add_option("--appearance-fraction", args->training.scenes.appearance_fraction,
+                  "Training renders with the realistic scenario's randomized appearance, "
+                  "fraction")
+      ->check(NumberIn(0, 1))
+      ->capture_default_str();
   cmd->add_option("--trees", args->training.boost.num_trees, "Boosted trees")
       ->check(IntegerIn(1, kMaxTrees))
       ->capture_default_str();
