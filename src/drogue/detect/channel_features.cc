@@ -79,25 +79,15 @@ Channels ComputeChannels(const cv::Mat& gray8, int grid_px) {
     const float* gy_row = gy.ptr<float>(y);
     const float* m_row = magnitude.ptr<float>(y);
     for (int x = 0; x < gray.cols; ++x) bins[x] = BinAwayFromEdges(gx_row[x], gy_row[x]);
-    for (int x = 0; x < gray.cols; ++x) {
-      // (A pixel without gradient adds 0 to any bin.)
-      if (bins[x] == kNearEdge) bins[x] = m_row[x] == 0 ? 0 : AtanOrientationBin(gx_row[x], gy_row[x]);
-    }
     float* sum_rows[kNumChannels];
     for (int c = 0; c < kNumChannels; ++c) sum_rows[c] = sums[c].ptr<float>(y / g);
-    // Each block's sums take its pixels in order; an orientation plane takes 0 from the
-    // pixels of the other bins, which leaves it as it is (sums of values >= 0), so every
-    // plane is one loop over the row without a dependence through memory.
-    for (int k = 0; k < g; ++k) {
-      for (int u = 0; u < blocks.width; ++u) {
-        sum_rows[0][u] += gray_row[u * g + k];
-        sum_rows[1][u] += m_row[u * g + k];
-      }
-      for (int bin = 0; bin < kNumOrientations; ++bin) {
-        float* sum_row = sum_rows[2 + bin];
-        for (int u = 0; u < blocks.width; ++u) {
-          sum_row[u] += bins[u * g + k] == bin ? m_row[u * g + k] : 0.f;
-        }
+    for (int u = 0, x = 0; u < blocks.width; ++u) {
+      for (int k = 0; k < g; ++k, ++x) {
+        sum_rows[0][u] += gray_row[x];
+        sum_rows[1][u] += m_row[x];
+        if (m_row[x] == 0) continue;  // (every bin's sum stays the same)
+        const int bin = bins[x] == kNearEdge ? AtanOrientationBin(gx_row[x], gy_row[x]) : bins[x];
+        sum_rows[2 + bin][u] += m_row[x];
       }
     }
   }

@@ -1,7 +1,9 @@
 #include "drogue/detect/resize_area.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <utility>
 #include <vector>
 
 #include "drogue/util/error.h"
@@ -38,6 +40,54 @@ AreaTaps MakeAreaTaps(int source_size, int size, double scale) {
   return taps;
 }
 
+// The taps of every destination padded to the same count (a padded tap: the destination's
+// last source pixel with weight 0, which leaves the sum as it is): tap t of destination d at
+// d * count + t.
+struct PaddedTaps {
+  int count = 0;
+  std::vector<int> source;
+  std::vector<float> weight;
+};
+
+PaddedTaps PadTaps(const AreaTaps& taps) {
+  const int size = static_cast<int>(taps.first.size()) - 1;
+  PaddedTaps padded;
+  for (int d = 0; d < size; ++d) padded.count = std::max(padded.count, taps.first[d + 1] - taps.first[d]);
+  for (int d = 0; d < size; ++d) {
+    const int n = taps.first[d + 1] - taps.first[d];
+    for (int t = 0; t < padded.count; ++t) {
+      const int k = taps.first[d] + std::min(t, n - 1);
+      padded.source.push_back(taps.source[k]);
+      padded.weight.push_back(t < n ? taps.weight[k] : 0.f);
+    }
+  }
+  return padded;
+}
+
+// The horizontal sums of one source row, `count` taps per destination in order.
+inline void SumRow(const uchar* source, const PaddedTaps& taps, int count, float* sums,
+                   int size) {
+  const int* index = taps.source.data();
+  const float* weight = taps.weight.data();
+  for (int d = 0; d < size; ++d, index += count, weight += count) {
+    float sum = 0;
+    for (int t = 0; t < count; ++t) sum += source[index[t]] * weight[t];
+    sums[d] = sum;
+  }
+}
+
+// SumRow with the count known at compile time (the tap loop unrolled, the sum in a register).
+template <int kCount>
+void SumRowOf(const uchar* source, const PaddedTaps& taps, float* sums, int size) {
+  SumRow(source, taps, kCount, sums, size);
+}
+
+using SumRowFn = void (*)(const uchar*, const PaddedTaps&, float*, int);
+template <int... kCounts>
+constexpr std::array<SumRowFn, sizeof...(kCounts)> SumRowTable(std::integer_sequence<int, kCounts...>) {
+  return {SumRowOf<kCounts>...};
+}
+
 }  // namespace
 
 cv::Mat ResizeArea(const cv::Mat& gray8, cv::Size size) {
@@ -46,10 +96,12 @@ cv::Mat ResizeArea(const cv::Mat& gray8, cv::Size size) {
                  size != gray8.size(),
              "ResizeArea: needs an 8-bit gray image and a smaller size");
   // cv::resize's scales, computed as it does.
-  const AreaTaps x_taps =
-      MakeAreaTaps(gray8.cols, size.width, 1. / (static_cast<double>(size.width) / gray8.cols));
+  const PaddedTaps x_taps = PadTaps(
+      MakeAreaTaps(gray8.cols, size.width, 1. / (static_cast<double>(size.width) / gray8.cols)));
   const AreaTaps y_taps = MakeAreaTaps(gray8.rows, size.height,
                                        1. / (static_cast<double>(size.height) / gray8.rows));
+  // Up to 16 taps (a reduction by up to 15) unrolled.
+  static constexpr auto kSumRows = SumRowTable(std::make_integer_sequence<int, 17>());
   cv::Mat resized(size, CV_8UC1);
   std::vector<float> row_sums(size.width), sums(size.width);
   int summed_row = -1;  // the source row in row_sums
@@ -59,12 +111,10 @@ cv::Mat ResizeArea(const cv::Mat& gray8, cv::Size size) {
       const int sy = y_taps.source[k];
       if (sy != summed_row) {
         const uchar* source = gray8.ptr<uchar>(sy);
-        for (int dx = 0; dx < size.width; ++dx) {
-          float sum = 0;
-          for (int t = x_taps.first[dx]; t < x_taps.first[dx + 1]; ++t) {
-            sum += source[x_taps.source[t]] * x_taps.weight[t];
-          }
-          row_sums[dx] = sum;
+        if (x_taps.count < static_cast<int>(kSumRows.size())) {
+          kSumRows[x_taps.count](source, x_taps, row_sums.data(), size.width);
+        } else {
+          SumRow(source, x_taps, x_taps.count, row_sums.data(), size.width);
         }
         summed_row = sy;
       }
