@@ -95,10 +95,13 @@ Channels ComputeChannels(const cv::Mat& gray8, int grid_px) {
   const cv::Rect cells(0, 0, (gray.cols - kCellPx) / g + 1, (gray.rows - kCellPx) / g + 1);
   Channels channels;
   channels.grid_px = g;
-  for (const cv::Mat& sum : sums) {
+  cv::Mat buffer(kNumChannels * cells.height, cells.width, CV_32F);
+  for (int c = 0; c < kNumChannels; ++c) {
     cv::Mat cell_sums;
-    cv::boxFilter(sum, cell_sums, CV_32F, {n, n}, {0, 0}, false, cv::BORDER_CONSTANT);
-    channels.planes.push_back(cell_sums(cells) * (1.0 / (kCellPx * kCellPx)));
+    cv::boxFilter(sums[c], cell_sums, CV_32F, {n, n}, {0, 0}, false, cv::BORDER_CONSTANT);
+    cv::Mat plane = buffer.rowRange(c * cells.height, (c + 1) * cells.height);
+    cell_sums(cells).convertTo(plane, CV_32F, 1.0 / (kCellPx * kCellPx));
+    channels.planes.push_back(plane);
   }
   return channels;
 }
@@ -114,19 +117,17 @@ void WindowFeatures(const Channels& channels, int x0, int y0, float* features) {
   }
 }
 
-FeatureLayout MakeFeatureLayout(const Channels& channels) {
+std::vector<int> FeatureOffsets(const Channels& channels) {
   const int stride = static_cast<int>(channels.planes[0].step1());
+  const int plane_size = channels.planes[0].rows * stride;
   const int step = kCellPx / channels.grid_px;
-  FeatureLayout layout;
+  std::vector<int> offsets;
   for (int c = 0; c < kNumChannels; ++c) {
     for (int i = 0; i < kCells; ++i) {
-      for (int j = 0; j < kCells; ++j) {
-        layout.channel.push_back(c);
-        layout.offset.push_back(i * step * stride + j * step);
-      }
+      for (int j = 0; j < kCells; ++j) offsets.push_back(c * plane_size + i * step * stride + j * step);
     }
   }
-  return layout;
+  return offsets;
 }
 
 }  // namespace drogue

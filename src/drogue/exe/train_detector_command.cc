@@ -101,33 +101,55 @@ void Run(const TrainDetectorArgs& args) {
     detector_options.score_threshold = thresholds.front();  // the others filter its output
     const std::unique_ptr<Detector> detector = CreateDetector(detector_options);
     const DetectorEvaluation e = EvaluateDetector(args.evaluation, *detector);
+    // The figures on drogue renders at one threshold (of a suite, or of the held-out scenes).
+    const auto render_metrics = [&](double threshold, const std::string& set) {
+      const DetectorMetrics m = MetricsAt(e, threshold, args.evaluation.min_iou, set);
+      nlohmann::json j = {{"score_threshold", threshold},
+                          {"default", threshold == default_threshold},
+                          {"drogue_renders", m.drogue_renders},
+                          {"true_positives", m.true_positives},
+                          {"false_positives", m.false_positives},
+                          {"recall", m.recall},
+                          {"precision", m.precision},
+                          {"best_detection_recall", m.best_detection_recall},
+                          {"mean_matched_iou", m.mean_matched_iou}};
+      return std::make_pair(j, m);
+    };
     nlohmann::json metrics = nlohmann::json::array();
     for (double threshold : thresholds) {
-      const DetectorMetrics m = MetricsAt(e, threshold, args.evaluation.min_iou);
-      metrics.push_back(
-          {{"score_threshold", threshold},
-           {"default", threshold == default_threshold},
-           {"drogue_renders", m.drogue_renders},
-           {"true_positives", m.true_positives},
-           {"false_positives", m.false_positives},
-           {"recall", m.recall},
-           {"precision", m.precision},
-           {"best_detection_recall", m.best_detection_recall},
-           {"mean_matched_iou", m.mean_matched_iou},
-           {"empty_renders", m.empty_renders},
-           {"empty_render_false_positives_per_image", m.empty_render_false_positives_per_image},
-           {"held_out_photos", m.held_out_photos},
-           {"held_out_photo_false_positives_per_image",
-            m.held_out_photo_false_positives_per_image},
-           {"training_photos", m.training_photos},
-           {"training_photo_false_positives_per_image",
-            m.training_photo_false_positives_per_image}});
+      auto [j, m] = render_metrics(threshold, "");
+      j["empty_renders"] = m.empty_renders;
+      j["empty_render_false_positives_per_image"] = m.empty_render_false_positives_per_image;
+      j["held_out_photos"] = m.held_out_photos;
+      j["held_out_photo_false_positives_per_image"] = m.held_out_photo_false_positives_per_image;
+      j["training_photos"] = m.training_photos;
+      j["training_photo_false_positives_per_image"] = m.training_photo_false_positives_per_image;
+      metrics.push_back(j);
+    }
+    // The suites' frames, each suite apart: its figures and the frames it missed.
+    nlohmann::json suites = nlohmann::json::object();
+    for (const std::string& suite : args.evaluation.suites) {
+      nlohmann::json suite_metrics = nlohmann::json::array();
+      for (double threshold : thresholds) suite_metrics.push_back(render_metrics(threshold, suite).first);
+      nlohmann::json missed = nlohmann::json::array();
+      for (const EvaluatedImage& image : e.images) {
+        if (image.set != suite || image.kind != EvaluatedImage::Kind::kDrogueRender) continue;
+        bool found = false;
+        for (size_t k = 0; k < image.scores.size(); ++k) {
+          found |= image.scores[k] >= default_threshold && image.ious[k] >= args.evaluation.min_iou;
+        }
+        if (!found) missed.push_back(image.name);
+      }
+      suites[suite] = {{"seeds", {args.evaluation.suite_seed,
+                                  args.evaluation.suite_seed + args.evaluation.suite_seeds - 1}},
+                       {"metrics", suite_metrics},
+                       {"missed_at_default_threshold", missed}};
     }
     nlohmann::json photo_false_positives = nlohmann::json::object();
     for (const EvaluatedImage& image : e.images) {
       const auto count = std::count_if(image.scores.begin(), image.scores.end(),
                                        [&](double s) { return s >= default_threshold; });
-      if (image.kind != EvaluatedImage::Kind::kDrogueRender && count > 0) {
+      if (image.set.empty() && image.kind != EvaluatedImage::Kind::kDrogueRender && count > 0) {
         photo_false_positives[image.name] = count;
       }
     }
@@ -136,6 +158,7 @@ void Run(const TrainDetectorArgs& args) {
         {"seed", args.evaluation.seed},
         {"min_iou", args.evaluation.min_iou},
         {"metrics", metrics},
+        {"suites", suites},
         {"false_positives_at_default_threshold", photo_false_positives},
         {"mean_detect_ms", e.mean_detect_ms},
         {"max_detect_ms", e.max_detect_ms}};
@@ -156,6 +179,7 @@ void AddTrainDetectorCommand(CLI::App& app) {
       "light, sensor and backgrounds; negatives: renders without it, background windows and "
       "opencv-doc photographs, plus hard negatives mined by bootstrapping. The evaluation "
       "uses held-out seeds, poses and backgrounds (recall and precision at IoU >= 0.5), "
+      "the frames of the realistic and hard scenarios at held-out seeds (each apart), "
       "counts false positives on every opencv-doc photograph, and times detection and "
       "tracking per 1936x1456 frame. Prints one JSON object.");
   cmd->add_option("--out", args->out, "Where to write the model (.yaml or .yaml.gz)");
@@ -169,6 +193,11 @@ void AddTrainDetectorCommand(CLI::App& app) {
   cmd->add_option("--negatives", args->training.negative_renders,
                   "Training renders without the drogue")
       ->check(IntegerIn(0, kMaxRenders))
+      ->capture_default_str();
+  cmd->add_option("--appearance-fraction", args->training.scenes.appearance_fraction,
+                  "Training renders with the realistic scenario's randomized appearance, "
+                  "fraction")
+      ->check(NumberIn(0, 1))
       ->capture_default_str();
   cmd->add_option("--trees", args->training.boost.num_trees, "Boosted trees")
       ->check(IntegerIn(1, kMaxTrees))
@@ -191,6 +220,17 @@ void AddTrainDetectorCommand(CLI::App& app) {
                   "Held-out renders without the drogue")
       ->check(IntegerIn(0, kMaxRenders))
       ->capture_default_str();
+  cmd->add_option("--suites", args->evaluation.suites,
+                  "Named scenarios whose frames are evaluated, each apart ('' = none)")
+      ->delimiter(',')
+      ->capture_default_str();
+  cmd->add_option("--suite-seed", args->evaluation.suite_seed,
+                  "First seed of the suites' renders")
+      ->check(SeedFlag())
+      ->capture_default_str();
+  cmd->add_option("--suite-seeds", args->evaluation.suite_seeds, "Seeds per suite")
+      ->check(IntegerIn(0, kMaxRenders))
+      ->capture_default_str();
   cmd->add_option("--photos", args->evaluation.photo_dir,
                   "Directory of photographs without a drogue ('' = none)")
       ->capture_default_str();
@@ -203,7 +243,11 @@ void AddTrainDetectorCommand(CLI::App& app) {
                   "Frames of the 'sequence' scenario for the tracking time (0 = skip)")
       ->check(IntegerIn(0, kMaxRenders))
       ->capture_default_str();
-  cmd->callback([args] { Run(*args); });
+  cmd->callback([args] {
+    std::vector<std::string>& suites = args->evaluation.suites;
+    suites.erase(std::remove(suites.begin(), suites.end(), ""), suites.end());
+    Run(*args);
+  });
 }
 
 }  // namespace drogue
