@@ -71,8 +71,9 @@ void CropWindowFeatures(const cv::Mat& gray, cv::Point2d center_px, double objec
 
 struct DetectorTrainingOptions {
   std::uint64_t seed = 1;             // seed of every random draw
-  // Distances 1.5-4 m, attitude +-15 deg, supersampling 2, half the scenes randomized.
-  SceneOptions scenes{1500, 4000, 15, 2, 0.5};
+  // Distances 1.5-4 m, attitude +-15 deg, supersampling 2, none randomized (the committed
+  // model's set; a randomized share has not yet given a better model, README).
+  SceneOptions scenes{1500, 4000, 15, 2, 0};
   int positive_renders = 200;         // renders with the drogue, count
   int negative_renders = 16;          // renders without the drogue, count
   int jitters = 3;                    // crops per positive render (each also mirrored)
