@@ -233,13 +233,13 @@ void SetCenter(const CenterInput& input, const CircleFit3d& circle, double corre
   result.sigma_px = std::sqrt(0.5 * correlation * (covariance_px(0, 0) + covariance_px(1, 1)));
 }
 
-// The outline's 3D circle, coaxial with the hole's when `hole_center_rect_mm` is given (its
-// center on the line through it along the hole's normal): its ellipse in the left ROI from
-// the ROI center, in the right ROI from the left ROI center shifted by the best whole-ROI
-// disparity (ZNCC of the ROIs reduced by 8); nullopt when a step fails.
+// The outline's 3D circle, coaxial with the hole's (its center on the line through
+// `hole_center_rect_mm` along its normal): its ellipse in the left ROI from the ROI center, in
+// the right ROI from the left ROI center shifted by the best whole-ROI disparity (ZNCC of the
+// ROIs reduced by 8); nullopt when a step fails.
 std::optional<CircleFit3d> FitOutlineCircle(const StereoModelOptions& options,
                                             const Rectification& rect, const RoiPair& roi,
-                                            const std::optional<cv::Vec3d>& hole_center_rect_mm) {
+                                            const cv::Vec3d& hole_center_rect_mm) {
   const cv::Point2d left_roi_center((roi.left.cols - 1) / 2.0, (roi.left.rows - 1) / 2.0);
   const ImageEllipse left =
       FitOutlineEllipse(options.hole, roi.left, left_roi_center, roi.left.size());
@@ -323,14 +323,6 @@ CenterResult StereoModelCenterEstimator::Estimate(const CenterInput& input) cons
     if (outline->rms_px <= options_.max_outline_rms_px)
       result.outline_box_px = RawLeftBoxOfCircle(input.rig, input.rect, *outline);
     if (outline->rms_px <= options_.max_outline_axis_rms_px) axis_rect = outline->normal_rect;
-  }
-  // A hole circle off the rim's axis (a probe over the coupling, a tilted bore) makes the
-  // coaxial fit fail; the free outline circle still gives stage 1 its box.
-  if (!result.outline_box_px) {
-    const std::optional<CircleFit3d> outline =
-        FitOutlineCircle(options_, input.rect, roi, std::nullopt);
-    if (outline && outline->rms_px <= options_.max_outline_rms_px)
-      result.outline_box_px = RawLeftBoxOfCircle(input.rig, input.rect, *outline);
   }
   if (axis_rect) {
     if ((*axis_rect)[2] < 0) axis_rect = -*axis_rect;

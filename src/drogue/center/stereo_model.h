@@ -78,8 +78,7 @@ struct StereoModelOptions {
 // projection; confidence from the inlier share and the residual RMS; diagnostics the
 // hole's left edge points (EdgeFitDiagnostics); outline_box_px the box of the outline circle's
 // image in the raw left image (the extremes of its projected points, as the simulator's
-// ProjectDrogueBoxes) when its RMS residual is at most max_outline_rms_px; when the coaxial
-// fit does not give one, the same from the outline's free 3D circle.
+// ProjectDrogueBoxes) when its RMS residual is at most max_outline_rms_px.
 class StereoModelCenterEstimator : public CenterEstimator {
  public:
   explicit StereoModelCenterEstimator(const StereoModelOptions& options);
