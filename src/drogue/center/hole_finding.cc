@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <optional>
 
 #include <opencv2/imgproc.hpp>
@@ -240,6 +241,39 @@ double HoleMaxRadiusPx(const HoleFindingOptions& options, cv::Size roi_size) {
 
 bool HasEnoughInliers(const HoleFindingOptions& options, const ImageEllipse& e) {
   return static_cast<int>(e.inliers_px.size()) >= options.min_inlier_fraction * options.num_rays;
+}
+
+double EdgeBlurAnisotropy(const HoleFindingOptions& options, const cv::Mat& image,
+                          const ImageEllipse& e) {
+  constexpr double kHalfLengthPx = 6;  // the profile across the edge, each side
+  constexpr int kSideSamples = 2;      // the step's levels: the profile's first and last ones
+  cv::Mat normal = cv::Mat::zeros(3, 3, CV_64F), rhs = cv::Mat::zeros(3, 1, CV_64F);
+  for (const cv::Point2d& p : e.inliers_px) {
+    const cv::Point2d d = p - e.ellipse.center_px;
+    const double length = std::hypot(d.x, d.y);
+    if (!(length > 0)) continue;
+    const cv::Point2d direction = d / length;
+    const LineProfile profile =
+        SampleLine(image, p - kHalfLengthPx * direction, p + kHalfLengthPx * direction, 1.0);
+    const std::vector<double> gradient = GradientAlongLine(profile, options.edge_smoothing_px);
+    const double peak = *std::max_element(gradient.begin(), gradient.end());
+    const int n = static_cast<int>(profile.values.size());
+    double contrast = 0;
+    for (int i = 0; i < kSideSamples; ++i)
+      contrast += (profile.values[n - 1 - i] - profile.values[i]) / kSideSamples;
+    if (!(peak > 0) || !(contrast > 0)) continue;
+    const double width = std::min(contrast / peak, 2 * kHalfLengthPx);
+    const double t = 2 * std::atan2(direction.y, direction.x);
+    const double basis[3] = {1, std::cos(t), std::sin(t)};
+    for (int i = 0; i < 3; ++i) {
+      rhs.at<double>(i) += basis[i] * width * width;
+      for (int j = 0; j < 3; ++j) normal.at<double>(i, j) += basis[i] * basis[j];
+    }
+  }
+  cv::Mat abc;
+  if (!cv::solve(normal, rhs, abc, cv::DECOMP_CHOLESKY) || !(abc.at<double>(0) > 0))
+    return std::numeric_limits<double>::infinity();
+  return std::hypot(abc.at<double>(1), abc.at<double>(2)) / abc.at<double>(0);
 }
 
 ImageEllipse FitHoleEllipse(const HoleFindingOptions& options, const cv::Mat& image,

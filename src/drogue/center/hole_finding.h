@@ -98,6 +98,16 @@ double HoleMaxRadiusPx(const HoleFindingOptions& options, cv::Size roi_size);
 // Whether `e` kept at least min_inlier_fraction of the rays.
 bool HasEnoughInliers(const HoleFindingOptions& options, const ImageEllipse& e);
 
+// How much the edge's blur width depends on its direction around `e` (0: the same all
+// round), ratio: on the line from e's center through each inlier, the edge's width w =
+// step contrast / peak gradient (sqrt(2 pi) sigma for a Gaussian blur), and w^2 fitted by
+// a + b cos 2t + c sin 2t over the direction t; the result is sqrt(b^2 + c^2) / a. Defocus
+// and perspective blur an edge alike in every direction, motion blur only along the
+// motion, and it stretches the ellipse along it too, so the ellipse's shape is no longer
+// the circle's tilt.
+double EdgeBlurAnisotropy(const HoleFindingOptions& options, const cv::Mat& image,
+                          const ImageEllipse& e);
+
 // The hole from `guess_px`: hole_iterations rounds of rays and ellipse.
 ImageEllipse FitHoleEllipse(const HoleFindingOptions& options, const cv::Mat& image,
                             cv::Point2d guess_px, double max_radius_px);

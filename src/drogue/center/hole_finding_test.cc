@@ -93,5 +93,25 @@ TEST(HoleFinding, TheHoleAmongDarkPanels) {
   EXPECT_NEAR(hole.ellipse.semi_axis1_px, kHoleRadiusPx, 0.2);
 }
 
+// A dark hole in a bright coupling, sharp and then blurred along u by 10 px (a box, as motion
+// blur over the exposure).
+TEST(HoleFinding, EdgeBlurAnisotropyIsMotionBlur) {
+  const cv::Mat sharp =
+      Render(cv::Size(200, 190), [](double u, double v) { return InHole(u, v) ? 20.0 : 220.0; });
+  cv::Mat blurred;
+  cv::blur(sharp, blurred, cv::Size(10, 1));
+  const HoleFindingOptions options;
+  const ImageEllipse sharp_hole = FitHoleEllipse(options, sharp, kHoleCenterPx, 40);
+  const ImageEllipse blurred_hole = FitHoleEllipse(options, blurred, kHoleCenterPx, 40);
+  ASSERT_TRUE(sharp_hole.success && blurred_hole.success);
+  // A Gaussian blur of sigma 1 px: a width of sqrt(2 pi) = 2.5 px in every direction.
+  EXPECT_LT(EdgeBlurAnisotropy(options, sharp, sharp_hole), 0.1);
+  // Along u the width grows towards the box's 10 px (within the profile's +-6 px), across u
+  // it stays 2.5 px: with w^2 of about 6 and 60-100 px^2, an anisotropy of 0.7-0.9.
+  EXPECT_GT(EdgeBlurAnisotropy(options, blurred, blurred_hole), 0.5);
+  // The blur stretches the ellipse along u.
+  EXPECT_GT(std::abs(blurred_hole.ellipse.semi_axis1_px - blurred_hole.ellipse.semi_axis2_px), 0.3);
+}
+
 }  // namespace
 }  // namespace drogue

@@ -290,6 +290,8 @@ void StereoModelOptions::Check() const {
              "stereo-model: max_outline_axis_rms_px must be positive");
   CheckInput(std::isfinite(max_hole_axis_sigma_deg) && max_hole_axis_sigma_deg > 0,
              "stereo-model: max_hole_axis_sigma_deg must be positive");
+  CheckInput(std::isfinite(max_hole_axis_blur_anisotropy) && max_hole_axis_blur_anisotropy > 0,
+             "stereo-model: max_hole_axis_blur_anisotropy must be positive");
 }
 
 StereoModelCenterEstimator::StereoModelCenterEstimator(const StereoModelOptions& options)
@@ -316,7 +318,10 @@ CenterResult StereoModelCenterEstimator::Estimate(const CenterInput& input) cons
   // The axis: the normal of the outline's circle held coaxial with the hole's, or the hole's
   // normal if it is well determined (the header's rule), or none.
   std::optional<cv::Vec3d> axis_rect;
-  if (std::sqrt(correlation) * circle->normal_sigma_deg <= options_.max_hole_axis_sigma_deg)
+  if (std::sqrt(correlation) * circle->normal_sigma_deg <= options_.max_hole_axis_sigma_deg &&
+      std::max(EdgeBlurAnisotropy(options_.hole, roi.left, holes->left),
+               EdgeBlurAnisotropy(options_.hole, roi.right, holes->right)) <=
+          options_.max_hole_axis_blur_anisotropy)
     axis_rect = circle->normal_rect;
   if (const std::optional<CircleFit3d> outline =
           FitOutlineCircle(options_, input.rect, roi, circle->center_rect_mm)) {

@@ -27,7 +27,8 @@
 // hole circle's normal only if that normal's predicted 1-sigma error (its covariance, scaled
 // like sigma_px for correlated edge points) is at most max_hole_axis_sigma_deg (a small
 // hole's normal is poorly fixed by perspective, and its actual error exceeds the predicted
-// sigma); otherwise none.
+// sigma) and its edges are not blurred along one direction more than others (motion blur,
+// max_hole_axis_blur_anisotropy); otherwise none.
 // Frames the model does not explain (no dark blob, too few edge points, large residuals,
 // left and right disagreeing) come out lost, not as a wrong center.
 #pragma once
@@ -67,6 +68,10 @@ struct StereoModelOptions {
   // Without the outline, the hole's normal is the axis only if its predicted 1-sigma error
   // is at most this, degrees (3 sigma: 3 deg).
   double max_hole_axis_sigma_deg = 1.0;
+  // ... and if its edges' blur anisotropy (EdgeBlurAnisotropy) in both images is at most
+  // this, ratio: motion blur stretches the hole's ellipse alike in both images, which the
+  // fit takes for a tilt its covariance does not see.
+  double max_hole_axis_blur_anisotropy = 0.3;
 
   void Check() const;
 };
