@@ -34,7 +34,8 @@ struct HoleFindingOptions {
   // The this many blobs nearest the ROI's center are tried; the one an ellipse fits best is
   // the hole, count.
   int max_blob_candidates = 16;
-  // "Fits best": the most edge points within this distance of the blob's ellipse, px. A
+  // "Fits best": the most edge points within this distance of the blob's ellipse, px; also
+  // the farthest an edge may lie from an ellipse to support it in the hole's RANSAC. A
   // circle's edges lie within a few tenths of a pixel of its ellipse, a dark panel's or
   // shadow's corners do not.
   double blob_fit_distance_px = 1.0;
