@@ -29,12 +29,9 @@ std::vector<cv::Point2d> EllipseInliers(const EllipseFitOptions& options, const 
   return inliers;
 }
 
-// The dark-to-bright edges of one ray from the hole's guess, walking outwards: `first`, the
-// first one strong enough relative to the ray's strongest, and all those at least as far.
-struct RayEdges {
-  cv::Point2d first;
-  std::vector<cv::Point2d> candidates;
-};
+// The dark-to-bright edges of one ray from the hole's guess, walking outwards from the first
+// one strong enough relative to the ray's strongest (front()).
+using RayEdges = std::vector<cv::Point2d>;
 
 // RayEdges on each ray from `guess_px` that has an edge strong enough (absolutely).
 std::vector<RayEdges> DarkToBrightEdges(const HoleFindingOptions& options, const cv::Mat& image,
@@ -54,8 +51,8 @@ std::vector<RayEdges> DarkToBrightEdges(const HoleFindingOptions& options, const
     for (const SubpixelEdge& e : edges) strongest = std::max(strongest, e.strength);
     for (size_t i = 0; i < edges.size(); ++i) {
       if (edges[i].strength < options.min_relative_strength * strongest) continue;
-      RayEdges ray{edges[i].point_px, {}};
-      for (size_t j = i; j < edges.size(); ++j) ray.candidates.push_back(edges[j].point_px);
+      RayEdges ray;
+      for (size_t j = i; j < edges.size(); ++j) ray.push_back(edges[j].point_px);
       rays.push_back(std::move(ray));
       break;
     }
@@ -65,7 +62,7 @@ std::vector<RayEdges> DarkToBrightEdges(const HoleFindingOptions& options, const
 
 std::vector<cv::Point2d> FirstEdges(const std::vector<RayEdges>& rays) {
   std::vector<cv::Point2d> points;
-  for (const RayEdges& ray : rays) points.push_back(ray.first);
+  for (const RayEdges& ray : rays) points.push_back(ray.front());
   return points;
 }
 
@@ -94,7 +91,7 @@ std::vector<cv::Point2d> RobustHolePoints(const HoleFindingOptions& options,
       if (std::find(indices.begin(), indices.end(), i) == indices.end()) indices.push_back(i);
     }
     std::vector<cv::Point2d> sample;
-    for (int i : indices) sample.push_back(rays[i].first);
+    for (int i : indices) sample.push_back(rays[i].front());
     const EllipseFitResult e = FitEllipseToPoints(exact, sample);
     if (!e.success) continue;
     std::vector<cv::Point2d> supported;
@@ -102,7 +99,7 @@ std::vector<cv::Point2d> RobustHolePoints(const HoleFindingOptions& options,
     for (const RayEdges& ray : rays) {
       double nearest_px = max_px;
       std::optional<cv::Point2d> point;
-      for (const cv::Point2d& p : ray.candidates) {
+      for (const cv::Point2d& p : ray) {
         const double d = SampsonDistance(e, p);
         if (d <= nearest_px) {
           nearest_px = d;
