@@ -29,8 +29,9 @@ std::vector<cv::Point2d> EllipseInliers(const EllipseFitOptions& options, const 
   return inliers;
 }
 
-// The dark-to-bright edges of one ray from the hole's guess, walking outwards from the first
-// one strong enough relative to the ray's strongest (front()).
+// The candidate edge points of one ray, the likeliest first (front()): for the hole the
+// dark-to-bright edges walking outwards from the first one strong enough relative to the
+// ray's strongest; for the outline every edge, the one nearest the expected ellipse first.
 using RayEdges = std::vector<cv::Point2d>;
 
 // RayEdges on each ray from `guess_px` that has an edge strong enough (absolutely).
@@ -66,17 +67,19 @@ std::vector<cv::Point2d> FirstEdges(const std::vector<RayEdges>& rays) {
   return points;
 }
 
-// The hole's edge points, robust to a cluster of wrong first edges (a lit part of the bore,
-// a glint in it): of at most hole_ransac_iterations ellipses through 6 random first edges
-// (seeded, so repeatable), the one whose rays' nearest candidates are closest, with a
-// distance counted at most blob_fit_distance_px (MSAC; a precise fit beats one that passes
-// near more points); on each ray the candidate nearest it if within that distance. Sampling
-// stops at an ellipse that 95% of the rays support. The first edges when no sample fits.
-std::vector<cv::Point2d> RobustHolePoints(const HoleFindingOptions& options,
-                                          const std::vector<RayEdges>& rays) {
+// An ellipse's edge points, robust to a cluster of wrong first edges (the hole's: a lit part
+// of the bore, a glint in it; the outline's: background or texture edges nearer the
+// expected ellipse than the outline): of at most ransac_iterations ellipses through 6
+// random first edges (seeded, so repeatable), the one whose rays' nearest candidates are
+// closest, with a distance counted at most blob_fit_distance_px (MSAC; a precise fit beats
+// one that passes near more points); on each ray the candidate nearest it if within that
+// distance. Sampling stops at an ellipse that 95% of the rays support. None when no sample
+// fits.
+std::vector<cv::Point2d> MsacEllipsePoints(const HoleFindingOptions& options,
+                                           const std::vector<RayEdges>& rays) {
   constexpr int kSample = 6;
   const int n = static_cast<int>(rays.size());
-  if (n <= kSample || options.hole_ransac_iterations == 0) return FirstEdges(rays);
+  if (n <= kSample) return {};
   const double max_px = options.blob_fit_distance_px;
   EllipseFitOptions exact = options.ellipse;
   exact.min_points = kSample;
@@ -84,7 +87,7 @@ std::vector<cv::Point2d> RobustHolePoints(const HoleFindingOptions& options,
   cv::RNG rng(0x5eed);
   std::vector<cv::Point2d> best;
   double best_cost = n * max_px * max_px;
-  for (int it = 0; it < options.hole_ransac_iterations; ++it) {
+  for (int it = 0; it < options.ransac_iterations; ++it) {
     std::vector<int> indices;
     while (static_cast<int>(indices.size()) < kSample) {
       const int i = rng.uniform(0, n);
@@ -115,7 +118,16 @@ std::vector<cv::Point2d> RobustHolePoints(const HoleFindingOptions& options,
       if (best.size() >= 0.95 * n) break;
     }
   }
-  return best.size() > kSample ? best : FirstEdges(rays);
+  if (best.size() <= kSample) best.clear();
+  return best;
+}
+
+// MsacEllipsePoints, or the first edges when it finds none or ransac_iterations is 0.
+std::vector<cv::Point2d> RobustEllipsePoints(const HoleFindingOptions& options,
+                                             const std::vector<RayEdges>& rays) {
+  std::vector<cv::Point2d> points;
+  if (options.ransac_iterations > 0) points = MsacEllipsePoints(options, rays);
+  return points.empty() ? FirstEdges(rays) : points;
 }
 
 // Distance from an ellipse's center to the ellipse along `direction` (unit), px.
@@ -126,18 +138,17 @@ double EllipseRadiusPx(const EllipseFitResult& e, cv::Point2d direction) {
   return 1 / std::hypot(x / e.semi_axis1_px, y / e.semi_axis2_px);
 }
 
-// On each ray from `expected`'s center (between min_radius_px and max_radius_px, ending
-// kBorderPx inside the image), the edge nearest to `expected`.
-std::vector<cv::Point2d> EdgesNearestToEllipse(const HoleFindingOptions& options,
-                                               const cv::Mat& image,
-                                               const EllipseFitResult& expected,
-                                               double min_radius_px, double max_radius_px) {
+// The edges on each ray from `origin` (between min_radius_px and max_radius_px, ending
+// kBorderPx inside the image) of at least min_relative_strength of the ray's strongest,
+// outwards; rays without one are left out.
+std::vector<RayEdges> OutlineRayEdges(const HoleFindingOptions& options, const cv::Mat& image,
+                                      cv::Point2d origin, double min_radius_px,
+                                      double max_radius_px) {
   constexpr double kBorderPx = 3;
   SubpixelEdgeOptions edge;
   edge.min_strength = options.min_edge_strength;
   edge.smoothing_px = options.edge_smoothing_px;
-  const cv::Point2d origin = expected.center_px;
-  std::vector<cv::Point2d> points;
+  std::vector<RayEdges> rays;
   for (int r = 0; r < options.num_rays; ++r) {
     const double angle = 2 * CV_PI * r / options.num_rays;
     const cv::Point2d direction(std::cos(angle), std::sin(angle));
@@ -149,16 +160,29 @@ std::vector<cv::Point2d> EdgesNearestToEllipse(const HoleFindingOptions& options
       end_px = std::min(end_px, (image.rows - 1 - kBorderPx - origin.y) / direction.y);
     if (direction.y < -1e-9) end_px = std::min(end_px, (kBorderPx - origin.y) / direction.y);
     if (end_px < min_radius_px + 5) continue;
-    const std::vector<SubpixelEdge> edges = FindSubpixelEdges(
+    std::vector<SubpixelEdge> edges = FindSubpixelEdges(
         edge, SampleLine(image, origin + min_radius_px * direction, origin + end_px * direction, 1.0));
-    const double expected_px = EllipseRadiusPx(expected, direction) - min_radius_px;
-    const auto nearest = std::min_element(
-        edges.begin(), edges.end(), [&](const SubpixelEdge& a, const SubpixelEdge& b) {
-          return std::abs(a.position_px - expected_px) < std::abs(b.position_px - expected_px);
-        });
-    if (nearest != edges.end()) points.push_back(nearest->point_px);
+    double strongest = 0;
+    for (const SubpixelEdge& e : edges) strongest = std::max(strongest, e.strength);
+    RayEdges ray;
+    for (const SubpixelEdge& e : edges)
+      if (e.strength >= options.min_relative_strength * strongest) ray.push_back(e.point_px);
+    if (!ray.empty()) rays.push_back(std::move(ray));
   }
-  return points;
+  return rays;
+}
+
+// Moves each ray's edge nearest to `expected` (along the ray from its center) to front().
+void NearestToEllipseFirst(const EllipseFitResult& expected, std::vector<RayEdges>& rays) {
+  auto distance = [&](cv::Point2d p) {
+    const cv::Point2d d = p - expected.center_px;
+    const double r = std::hypot(d.x, d.y);
+    return r > 0 ? std::abs(r - EllipseRadiusPx(expected, d / r))
+                 : EllipseRadiusPx(expected, {1, 0});
+  };
+  auto nearer = [&](cv::Point2d a, cv::Point2d b) { return distance(a) < distance(b); };
+  for (RayEdges& ray : rays)
+    std::iter_swap(ray.begin(), std::min_element(ray.begin(), ray.end(), nearer));
 }
 
 }  // namespace
@@ -189,12 +213,13 @@ void HoleFindingOptions::Check() const {
   CheckInput(std::isfinite(edge_smoothing_px) && edge_smoothing_px >= 0,
              "stereo-model: hole.edge_smoothing_px must be >= 0");
   ellipse.Check();
-  CheckInput(hole_ransac_iterations >= 0,
-             "stereo-model: hole.hole_ransac_iterations must be >= 0");
+  CheckInput(ransac_iterations >= 0, "stereo-model: hole.ransac_iterations must be >= 0");
   CheckInput(fraction(min_inlier_fraction),
              "stereo-model: hole.min_inlier_fraction must be in (0, 1]");
-  CheckInput(std::isfinite(outline_box_fraction) && outline_box_fraction > 0,
-             "stereo-model: hole.outline_box_fraction must be positive");
+  CheckInput(!outline_box_fractions.empty() &&
+                 std::all_of(outline_box_fractions.begin(), outline_box_fractions.end(),
+                             [](double f) { return std::isfinite(f) && f > 0; }),
+             "stereo-model: hole.outline_box_fractions must be positive");
   CheckInput(
       outline_min_radius_fraction > 0 && outline_max_radius_fraction > outline_min_radius_fraction,
       "stereo-model: need 0 < hole.outline_min_radius_fraction < hole.outline_max_radius_fraction");
@@ -278,7 +303,7 @@ ImageEllipse FitHoleEllipse(const HoleFindingOptions& options, const cv::Mat& im
   ImageEllipse out;
   for (int i = 0; i < options.hole_iterations; ++i) {
     const std::vector<cv::Point2d> points =
-        RobustHolePoints(options, DarkToBrightEdges(options, image, guess_px, max_radius_px));
+        RobustEllipsePoints(options, DarkToBrightEdges(options, image, guess_px, max_radius_px));
     out.ellipse = FitEllipseToPoints(options.ellipse, points);
     if (!out.ellipse.success) {
       out.message = "hole ellipse: " + out.ellipse.message;
@@ -297,7 +322,7 @@ ImageEllipse FitHoleEllipseAtBestBlob(const HoleFindingOptions& options, const c
                                       const std::vector<DarkBlob>& blobs, double max_radius_px) {
   HoleFindingOptions one_round = options;
   one_round.hole_iterations = 1;
-  one_round.hole_ransac_iterations = 0;  // the score needs no robust start, and most blobs fail
+  one_round.ransac_iterations = 0;  // the score needs no robust start, and most blobs fail
   ImageEllipse best;
   int best_score = 0;
   for (const DarkBlob& blob : blobs) {
@@ -320,20 +345,40 @@ ImageEllipse FitHoleEllipseAtBestBlob(const HoleFindingOptions& options, const c
 }
 
 ImageEllipse FitOutlineEllipse(const HoleFindingOptions& options, const cv::Mat& image,
-                               cv::Point2d origin_px, cv::Size roi_size) {
+                               cv::Point2d origin_px, cv::Size roi_size,
+                               const std::optional<EllipseFitResult>& near_px) {
   ImageEllipse out;
   const double min_radius_px =
       options.outline_min_radius_fraction * std::min(roi_size.width, roi_size.height) / 2;
   const double max_radius_px =
       options.outline_max_radius_fraction * std::max(roi_size.width, roi_size.height) / 2;
   constexpr int kRounds = 3;
-  EllipseFitResult expected;
-  expected.center_px = origin_px;
-  expected.semi_axis1_px = options.outline_box_fraction * roi_size.width / 2;
-  expected.semi_axis2_px = options.outline_box_fraction * roi_size.height / 2;
+  EllipseFitResult expected = near_px.value_or(EllipseFitResult{});
+  if (!near_px) expected.center_px = origin_px;
+  auto scaled = [&](double fraction) {
+    expected.semi_axis1_px = fraction * roi_size.width / 2;
+    expected.semi_axis2_px = fraction * roi_size.height / 2;
+  };
   for (int round = 0; round < kRounds; ++round) {
-    const std::vector<cv::Point2d> points =
-        EdgesNearestToEllipse(options, image, expected, min_radius_px, max_radius_px);
+    std::vector<RayEdges> rays =
+        OutlineRayEdges(options, image, expected.center_px, min_radius_px, max_radius_px);
+    std::vector<cv::Point2d> points;
+    if (round == 0 && !near_px) {
+      // The outline's size is the ROI's only roughly (see the header).
+      std::vector<double> fractions = options.outline_box_fractions;
+      std::sort(fractions.rbegin(), fractions.rend());
+      for (double fraction : fractions) {
+        scaled(fraction);
+        NearestToEllipseFirst(expected, rays);
+        std::vector<cv::Point2d> supported =
+            options.ransac_iterations > 0 ? MsacEllipsePoints(options, rays) : FirstEdges(rays);
+        if (supported.size() > points.size()) points = std::move(supported);
+        if (points.size() >= options.min_inlier_fraction * options.num_rays) break;
+      }
+    } else {
+      NearestToEllipseFirst(expected, rays);
+      points = round == 0 ? RobustEllipsePoints(options, rays) : FirstEdges(rays);
+    }
     out.ellipse = FitEllipseToPoints(options.ellipse, points);
     if (!out.ellipse.success) {
       out.message = "outline ellipse: " + out.ellipse.message;

@@ -18,6 +18,7 @@
 // Pixels are those of the ROI image given.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -53,21 +54,24 @@ struct HoleFindingOptions {
   int hole_iterations = 3;
   // An edge must be at least this strong, gray levels per pixel ...
   double min_edge_strength = 5;
-  // ... and (the hole's) at least this fraction of the ray's strongest edge of the same
-  // polarity, ratio.
+  // ... and at least this fraction of the ray's strongest edge (the hole's: of the same
+  // polarity), ratio.
   double min_relative_strength = 0.3;
   // Gaussian smoothing of the ray profiles before differentiating, px.
   double edge_smoothing_px = 1.0;
   // Ellipse fits (hole and outline) and their outlier rejection.
   EllipseFitOptions ellipse;
-  // Random samples of the hole's robust edge selection, at most (0 = the first edges), count:
-  // a lit part of the bore or a glint in it puts a cluster of first edges off the rim.
-  int hole_ransac_iterations = 100;
+  // Random samples of the robust edge selection of the hole and of the outline's first
+  // round, at most (0 = the first edges), count: a lit part of the bore or a glint in it puts
+  // a cluster of the hole's first edges off the rim, and background or texture edges take
+  // the outline's nearest edges off it where the expected ellipse is a few pixels off.
+  int ransac_iterations = 100;
   // An ellipse with fewer inliers than this share of the rays is not found, ratio.
   double min_inlier_fraction = 0.5;
-  // The outline is searched near the ellipse inscribed in the ROI scaled by this (the box
-  // around the drogue plus the pipeline's compensation margin), ratio ...
-  double outline_box_fraction = 0.92;
+  // The outline is searched near the ellipse inscribed in the ROI scaled by each of these
+  // (the box around the drogue plus the pipeline's compensation margin; a box from the
+  // detector or KCF is a few to 25 percent off the drogue's size), ratios ...
+  std::vector<double> outline_box_fractions = {0.7, 0.8, 0.92, 1.05};
   // ... on rays from the ROI center, between these fractions of the ROI's smaller / larger
   // half-side.
   double outline_min_radius_fraction = 0.6;
@@ -119,10 +123,20 @@ ImageEllipse FitHoleEllipse(const HoleFindingOptions& options, const cv::Mat& im
 ImageEllipse FitHoleEllipseAtBestBlob(const HoleFindingOptions& options, const cv::Mat& image,
                                       const std::vector<DarkBlob>& blobs, double max_radius_px);
 
-// The outline from `origin_px`, expected inside the box of `roi_size` (scaled by
-// outline_box_fraction) around it; three rounds. Rays end 3 px inside the image, where the
-// replicated border would make an edge of its own. Fails with too few inliers.
+// The outline on rays from `origin_px`, expected near the ellipse inscribed in the box of
+// `roi_size` around it scaled by one of outline_box_fractions; three rounds. The first picks
+// each ray's edge robustly (the random samples of ransac_iterations) at each fraction,
+// largest first, and keeps the first selection that min_inlier_fraction of the rays support
+// (the drogue's outermost closed edge: concentric edges inside it are as well supported),
+// else the best supported; the others take the edges nearest the last round's ellipse. With
+// `near_px` (the other image's outline where it would lie in this one) the first round
+// selects near it alone, so that both images measure the same edge. Edges weaker than
+// min_relative_strength of their ray's strongest are not candidates: the outline against
+// the background is among a ray's strongest, the texture of the drogue and the background
+// mostly not. Rays end 3 px inside the image, where the replicated border would make an edge
+// of its own. Fails with too few inliers.
 ImageEllipse FitOutlineEllipse(const HoleFindingOptions& options, const cv::Mat& image,
-                               cv::Point2d origin_px, cv::Size roi_size);
+                               cv::Point2d origin_px, cv::Size roi_size,
+                               const std::optional<EllipseFitResult>& near_px = std::nullopt);
 
 }  // namespace drogue

@@ -61,7 +61,7 @@ TEST(HoleFinding, RimOfAPartlyLitBore) {
 
   // The first edges alone are pulled towards the shadow's edge.
   HoleFindingOptions first_edges = options;
-  first_edges.hole_ransac_iterations = 0;
+  first_edges.ransac_iterations = 0;
   const ImageEllipse pulled =
       FitHoleEllipse(first_edges, image, kHoleCenterPx + cv::Point2d(4, -3), 40);
   ASSERT_TRUE(pulled.success);
@@ -111,6 +111,41 @@ TEST(HoleFinding, EdgeBlurAnisotropyIsMotionBlur) {
   EXPECT_GT(EdgeBlurAnisotropy(options, blurred, blurred_hole), 0.5);
   // The blur stretches the ellipse along u.
   EXPECT_GT(std::abs(blurred_hole.ellipse.semi_axis1_px - blurred_hole.ellipse.semi_axis2_px), 0.3);
+}
+
+// A drogue whose outline (radius 68 px, a bright rim ring 230 from 58 px out) lies at 0.7
+// of the ROI's half-size, off the ROI's center, on a background of vertical stripes (90 /
+// 170, 12 px period) whose edges are as strong as the outline's: a detector box 30% too
+// large.
+const cv::Point2d kOutlineCenterPx(92.6, 101.3);
+constexpr double kOutlineRadiusPx = 68;
+double DrogueOnStripes(double u, double v) {
+  const double r = std::hypot(u - kOutlineCenterPx.x, v - kOutlineCenterPx.y);
+  if (r <= kOutlineRadiusPx - 10) return 60;
+  if (r <= kOutlineRadiusPx) return 230;
+  return std::fmod(u, 12.0) < 6 ? 90 : 170;
+}
+
+TEST(HoleFinding, OutlineInAnROIMuchLargerThanTheDrogue) {
+  const cv::Mat image = Render(cv::Size(200, 190), DrogueOnStripes);
+  const cv::Point2d roi_center((image.cols - 1) / 2.0, (image.rows - 1) / 2.0);
+  const HoleFindingOptions options;
+  const ImageEllipse outline = FitOutlineEllipse(options, image, roi_center, image.size());
+  ASSERT_TRUE(outline.success) << outline.message;
+  EXPECT_NEAR(outline.ellipse.center_px.x, kOutlineCenterPx.x, 0.1);
+  EXPECT_NEAR(outline.ellipse.center_px.y, kOutlineCenterPx.y, 0.1);
+  // A stripe edge a few pixels outside the outline shifts the outline's edge under the blur
+  // by tenths of a pixel; on opposite sides alike, so the center stays.
+  EXPECT_NEAR(outline.ellipse.semi_axis1_px, kOutlineRadiusPx, 0.5);
+  EXPECT_NEAR(outline.ellipse.semi_axis2_px, kOutlineRadiusPx, 0.5);
+
+  // Expected at 0.92 of the ROI only, the search takes the stripes' edges.
+  HoleFindingOptions one_size = options;
+  one_size.outline_box_fractions = {0.92};
+  const ImageEllipse missed = FitOutlineEllipse(one_size, image, roi_center, image.size());
+  EXPECT_FALSE(missed.success &&
+               std::abs(missed.ellipse.semi_axis1_px - kOutlineRadiusPx) < 1 &&
+               std::abs(missed.ellipse.semi_axis2_px - kOutlineRadiusPx) < 1);
 }
 
 }  // namespace

@@ -235,8 +235,8 @@ void SetCenter(const CenterInput& input, const CircleFit3d& circle, double corre
 
 // The outline's 3D circle, coaxial with the hole's (its center on the line through
 // `hole_center_rect_mm` along its normal): its ellipse in the left ROI from the ROI center, in
-// the right ROI from the left ROI center shifted by the best whole-ROI disparity (ZNCC of the
-// ROIs reduced by 8); nullopt when a step fails.
+// the right ROI near the left one shifted by the best whole-ROI disparity (ZNCC of the ROIs
+// reduced by 8); nullopt when a step fails.
 std::optional<CircleFit3d> FitOutlineCircle(const StereoModelOptions& options,
                                             const Rectification& rect, const RoiPair& roi,
                                             const cv::Vec3d& hole_center_rect_mm) {
@@ -257,8 +257,11 @@ std::optional<CircleFit3d> FitOutlineCircle(const StereoModelOptions& options,
   if (!match) return std::nullopt;
   const double right_center_x =
       left_roi_center.x + (match->column_px - template_center) * kReduction;
-  const ImageEllipse right = FitOutlineEllipse(
-      options.hole, roi.right, cv::Point2d(right_center_x, left_roi_center.y), roi.left.size());
+  EllipseFitResult near_left = left.ellipse;
+  near_left.center_px.x += right_center_x - left_roi_center.x;
+  const ImageEllipse right =
+      FitOutlineEllipse(options.hole, roi.right, cv::Point2d(right_center_x, left_roi_center.y),
+                        roi.left.size(), near_left);
   if (!right.success) return std::nullopt;
   const CircleFit3d circle =
       FitStereoCircle(options, rect, roi, left, right, hole_center_rect_mm);
