@@ -88,6 +88,8 @@ class CenterEstimator {
   virtual bool NeedsDepth() const = 0;
   // Whether the pipeline must build the rectified ROI pair (implied by NeedsDepth).
   virtual bool NeedsRoiPair() const = 0;
+  // Whether a success can carry CenterResult::outline_box_px.
+  virtual bool MeasuresOutline() const { return false; }
   virtual CenterResult Estimate(const CenterInput& input) const = 0;
 };
 

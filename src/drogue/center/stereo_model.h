@@ -89,6 +89,7 @@ class StereoModelCenterEstimator : public CenterEstimator {
   explicit StereoModelCenterEstimator(const StereoModelOptions& options);
   bool NeedsDepth() const override { return false; }
   bool NeedsRoiPair() const override { return true; }
+  bool MeasuresOutline() const override { return true; }
   CenterResult Estimate(const CenterInput& input) const override;
 
  private:

@@ -90,6 +90,8 @@ class Locator {
   const StereoRig& rig() const { return rig_; }
   const Rectification& rectification() const { return rect_; }
   const LocateOptions& options() const { return options_; }
+  // Whether the method measures the drogue's outline (CenterResult::outline_box_px).
+  bool MeasuresOutline() const { return estimator_->MeasuresOutline(); }
 
  private:
   void RunStages(const cv::Mat& left_raw, const cv::Mat& right_raw, const cv::Rect2d& box_raw_px,

@@ -1,6 +1,7 @@
 #include "drogue/pipeline/stage_one.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "drogue/util/error.h"
 #include "drogue/util/timer.h"
@@ -29,6 +30,8 @@ void StageOneOptions::Check() const {
   CheckInput(weak_min_confidence >= 0 && weak_min_confidence <= 1,
              "StageOneOptions.weak_min_confidence must be in [0, 1]");
   CheckInput(max_candidates >= 1, "StageOneOptions.max_candidates must be >= 1");
+  CheckInput(std::isfinite(outline_retry_growth) && outline_retry_growth >= 1,
+             "StageOneOptions.outline_retry_growth must be >= 1");
 }
 
 StageOne::StageOne(const StageOneOptions& options)
@@ -114,6 +117,25 @@ cv::Rect2d StageOne::SearchBox(const MotionPrediction& prediction,
   return box;
 }
 
+LocateResult StageOne::LocateMeasuringOutline(const Locator& locator,
+                                              const Dataset::Frame& frame,
+                                              const cv::Rect2d& box_full_px,
+                                              const std::optional<double>& depth_hint_mm,
+                                              double& retry_ms) const {
+  LocateResult located = locator.Locate(frame.left, frame.right, box_full_px, depth_hint_mm);
+  if (!located.success || located.center.outline_box_px || !locator.MeasuresOutline() ||
+      options_.outline_retry_growth == 1)
+    return located;
+  const cv::Point2d center = (box_full_px.tl() + box_full_px.br()) / 2;
+  const cv::Size2d size = box_full_px.size() * options_.outline_retry_growth;
+  const cv::Rect2d grown = cv::Rect2d(center - cv::Point2d(size.width, size.height) / 2, size) &
+                           cv::Rect2d(0, 0, frame.left.cols, frame.left.rows);
+  LocateResult retried = locator.Locate(frame.left, frame.right, grown, depth_hint_mm);
+  const bool taken = retried.success && retried.center.outline_box_px;
+  retry_ms += TotalMs(taken ? located : retried);
+  return taken ? retried : located;
+}
+
 bool StageOne::Confirms(const MotionPrediction& prediction, const LocateResult& located) const {
   return located.success && located.center.outline_box_px &&
          predictor_.Confirms(prediction, located.center.center_px, located.center.outline_box_px);
@@ -170,7 +192,8 @@ LocatedFrame StageOne::Locate(const Locator& locator, const Dataset::Frame& fram
   if (tracked.ms > 0) out.stage_one_ms.emplace_back("track", tracked.ms);
   note(tracked.message);
   if (tracked.box_full_px) {
-    located = locator.Locate(frame.left, frame.right, *tracked.box_full_px, depth_hint_mm_);
+    located =
+        LocateMeasuringOutline(locator, frame, *tracked.box_full_px, depth_hint_mm_, retry_ms);
     if (located->success) {
       note(Found(frame.left, *tracked.box_full_px, located->center.outline_box_px));
       return finish(tracked.box_full_px);
@@ -185,7 +208,8 @@ LocatedFrame StageOne::Locate(const Locator& locator, const Dataset::Frame& fram
   note(detected.message);
   for (const Candidate& candidate : detected.candidates) {
     if (located) retry_ms += TotalMs(*located);  // the attempt this one replaces
-    located = locator.Locate(frame.left, frame.right, candidate.box_full_px);
+    located =
+        LocateMeasuringOutline(locator, frame, candidate.box_full_px, std::nullopt, retry_ms);
     if (Verifies(candidate, located->success, located->center.confidence)) {
       note(Found(frame.left, candidate.box_full_px, located->center.outline_box_px));
       return finish(candidate.box_full_px, true);

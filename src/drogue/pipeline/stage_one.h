@@ -19,7 +19,8 @@
 // find the drogue where predicted and measure its outline at the predicted size, KCF does
 // not run: the tracker takes the measured outline box (DrogueTracker::Follow). Otherwise
 // the frame goes the KCF way as before (the predicted attempt is timed as "retry"): the
-// tracked box, then detection. (Without the outline the box cannot follow the drogue: the
+// tracked box, then detection, each tried again grown when it cuts the outline
+// (LocateMeasuringOutline). (Without the outline the box cannot follow the drogue: the
 // hole's image moves against the outline's as the attitude changes.) Methods that measure
 // no outline (box, ellipse, the paper family) never predict.
 #pragma once
@@ -49,6 +50,12 @@ struct StageOneOptions {
   double weak_score_threshold = 8;   // lowest boosted score of a candidate
   double weak_min_confidence = 0.6;  // stages 2-3 confidence a weak candidate needs, [0, 1]
   int max_candidates = 3;            // candidates verified per frame at most, count
+  // When stages 2-3 find the drogue in a tracked or detected box but do not measure its
+  // outline (with a method that measures one), they run once more on that box grown by this
+  // about its center, and that attempt is taken if it measures the outline, ratio: KCF's and
+  // the detector's boxes can be 10% or more smaller than the drogue, and without the
+  // outline there is neither its axis nor tracking by measurement. 1 = never.
+  double outline_retry_growth = 1.15;
 
   void Check() const;
 };
@@ -113,6 +120,13 @@ class StageOne : public BoxSource {
   // Returns a note when the tracker could not take the box ("" otherwise).
   std::string Found(const cv::Mat& left_gray_full, const cv::Rect2d& box_full_px,
                     const std::optional<cv::Rect2d>& measured_outline_px);
+  // Stages 2-3 on a tracked or detected `box_full_px` with the hint, and once more on it
+  // grown by outline_retry_growth when they find the drogue without its outline; the
+  // attempt not returned is added to `retry_ms`.
+  LocateResult LocateMeasuringOutline(const Locator& locator, const Dataset::Frame& frame,
+                                      const cv::Rect2d& box_full_px,
+                                      const std::optional<double>& depth_hint_mm,
+                                      double& retry_ms) const;
   // Stages 2-3 did not find the drogue in the tracked box: stop tracking.
   void Lost() { tracker_.MarkLost(); }
 

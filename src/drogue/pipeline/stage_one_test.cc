@@ -127,9 +127,14 @@ TEST(StageOne, FollowsAConstantMotionByPredictionAndFallsBackToKcfAndDetection) 
       const cv::Rect2d compensated = CompensateBox(
           locator.options().compensation, predicted->box_full_px,
           ResizeScale(predicted->box_full_px.width), f.frame.left.size());
-      EXPECT_EQ(search & compensated, compensated) << f.frame.id;
+      constexpr double kRoundingPx = 1e-9;
+      EXPECT_LE(search.x, compensated.x + kRoundingPx) << f.frame.id;
+      EXPECT_LE(search.y, compensated.y + kRoundingPx) << f.frame.id;
+      EXPECT_GE(search.br().x, compensated.br().x - kRoundingPx) << f.frame.id;
+      EXPECT_GE(search.br().y, compensated.br().y - kRoundingPx) << f.frame.id;
       const double scale = located[0].located->center.center_in_left_mm->z / predicted->depth_mm;
-      EXPECT_GE(search.width, scale * (located[0].located->roi_box_raw_px.width - kCompensationPx))
+      EXPECT_GE(search.width,
+                scale * (located[0].located->roi_box_raw_px.width - kCompensationPx) - kRoundingPx)
           << f.frame.id;
     }
   }
@@ -145,6 +150,49 @@ TEST(StageOne, FollowsAConstantMotionByPredictionAndFallsBackToKcfAndDetection) 
   EXPECT_FALSE(located[2].detector_ran);
   EXPECT_TRUE(HasStage(located[3], "retry"));
   EXPECT_TRUE(located[3].detector_ran);
+}
+
+TEST(StageOne, MeasuresTheOutlineAgainInAGrownBoxWhenTheBoxCutsIt) {
+  Scenario scenario;
+  scenario.frames.push_back({});
+  scenario.frames.back().pose = FacingPose({0, 0, 2000});
+  const StereoFrame stereo = RenderScenarioFrame(scenario, 0);
+  const Dataset::Frame frame{0, stereo.left, stereo.right, "", {}, {}};
+  const cv::Rect2d& outline = stereo.box_left_px;
+  // A box 20% smaller than the outline about its center, as a detector's can be: with the
+  // compensation its ROI ends inside the rim on every side, and no edge inside it is measured
+  // as the outline.
+  const cv::Point2d center(outline.x + outline.width / 2, outline.y + outline.height / 2);
+  const cv::Rect2d small(center.x - 0.4 * outline.width, center.y - 0.4 * outline.height,
+                         0.8 * outline.width, 0.8 * outline.height);
+  const Locator locator(LocateOptions{}, scenario.rig);
+  ASSERT_TRUE(locator.MeasuresOutline());
+
+  StageOneOptions no_retry;
+  no_retry.outline_retry_growth = 1;
+  double retry_ms = 0;
+  const LocateResult cut =
+      StageOne(no_retry).LocateMeasuringOutline(locator, frame, small, std::nullopt, retry_ms);
+  ASSERT_TRUE(cut.success) << cut.message;  // the hole is inside
+  EXPECT_FALSE(cut.center.outline_box_px);
+  EXPECT_EQ(retry_ms, 0);
+
+  // Grown by 1.3, the box holds the outline.
+  StageOneOptions retry;
+  retry.outline_retry_growth = 1.3;
+  const LocateResult grown =
+      StageOne(retry).LocateMeasuringOutline(locator, frame, small, std::nullopt, retry_ms);
+  ASSERT_TRUE(grown.success) << grown.message;
+  ASSERT_TRUE(grown.center.outline_box_px);
+  EXPECT_GT(retry_ms, 0);  // the first attempt's time
+  // The outline box's tolerance of center/stereo_model_test.cc.
+  constexpr double kOutlineBoxTolerancePx = 1.0;
+  EXPECT_NEAR(grown.center.outline_box_px->x, outline.x, kOutlineBoxTolerancePx);
+  EXPECT_NEAR(grown.center.outline_box_px->y, outline.y, kOutlineBoxTolerancePx);
+  EXPECT_NEAR(grown.center.outline_box_px->br().x, outline.br().x, kOutlineBoxTolerancePx);
+  EXPECT_NEAR(grown.center.outline_box_px->br().y, outline.br().y, kOutlineBoxTolerancePx);
+  EXPECT_NEAR(grown.center.center_px.x, stereo.ground_truth->center_px.x, kCenterTolerancePx);
+  EXPECT_NEAR(grown.center.center_px.y, stereo.ground_truth->center_px.y, kCenterTolerancePx);
 }
 
 TEST(StageOne, WeakCandidatesNeedAConfidentConfirmation) {
@@ -165,6 +213,9 @@ TEST(StageOne, RejectsBadOptions) {
   EXPECT_THROW(StageOne{options}, InputError);
   options = {};
   options.max_candidates = 0;
+  EXPECT_THROW(StageOne{options}, InputError);
+  options = {};
+  options.outline_retry_growth = 0.9;
   EXPECT_THROW(StageOne{options}, InputError);
 }
 
