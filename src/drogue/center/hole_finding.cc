@@ -126,8 +126,8 @@ double EllipseRadiusPx(const EllipseFitResult& e, cv::Point2d direction) {
   return 1 / std::hypot(x / e.semi_axis1_px, y / e.semi_axis2_px);
 }
 
-// On each ray from `expected`'s center (between min_radius_px and max_radius_px, ending
-// kBorderPx inside the image), the edge nearest to `expected`.
+// On each of outline_num_rays rays from `expected`'s center (between min_radius_px and
+// max_radius_px, ending kBorderPx inside the image), the edge nearest to `expected`.
 std::vector<cv::Point2d> EdgesNearestToEllipse(const HoleFindingOptions& options,
                                                const cv::Mat& image,
                                                const EllipseFitResult& expected,
@@ -138,8 +138,8 @@ std::vector<cv::Point2d> EdgesNearestToEllipse(const HoleFindingOptions& options
   edge.smoothing_px = options.edge_smoothing_px;
   const cv::Point2d origin = expected.center_px;
   std::vector<cv::Point2d> points;
-  for (int r = 0; r < options.num_rays; ++r) {
-    const double angle = 2 * CV_PI * r / options.num_rays;
+  for (int r = 0; r < options.outline_num_rays; ++r) {
+    const double angle = 2 * CV_PI * r / options.outline_num_rays;
     const cv::Point2d direction(std::cos(angle), std::sin(angle));
     double end_px = max_radius_px;
     if (direction.x > 1e-9)
@@ -176,6 +176,7 @@ void HoleFindingOptions::Check() const {
   CheckInput(fraction(blob_search_fraction),
              "stereo-model: hole.blob_search_fraction must be in (0, 1]");
   CheckInput(num_rays >= 8, "stereo-model: hole.num_rays must be at least 8");
+  CheckInput(outline_num_rays >= 8, "stereo-model: hole.outline_num_rays must be at least 8");
   CheckInput(std::isfinite(hole_min_radius_px) && hole_min_radius_px >= 0,
              "stereo-model: hole.hole_min_radius_px must be >= 0");
   CheckInput(fraction(hole_max_radius_fraction),
@@ -342,7 +343,8 @@ ImageEllipse FitOutlineEllipse(const HoleFindingOptions& options, const cv::Mat&
     out.inliers_px = EllipseInliers(options.ellipse, out.ellipse, points);
     expected = out.ellipse;
   }
-  out.success = HasEnoughInliers(options, out);
+  out.success = static_cast<int>(out.inliers_px.size()) >=
+                options.min_inlier_fraction * options.outline_num_rays;
   if (!out.success) out.message = "outline: too few inlier edge points";
   return out;
 }

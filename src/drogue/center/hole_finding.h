@@ -43,8 +43,11 @@ struct HoleFindingOptions {
   double blob_blur_fraction = 1.0 / 40;
   // The blob is searched in this central part of the ROI, fraction of each side.
   double blob_search_fraction = 0.6;
-  // Rays of the hole's and the outline's edge search, count, evenly spaced in angle.
+  // Rays of the hole's edge search, count, evenly spaced in angle.
   int num_rays = 90;
+  // Rays of the outline's edge search, count, evenly spaced in angle: the outline gives the
+  // box and, held coaxial with the hole, the axis; half the hole's rays fix both as well.
+  int outline_num_rays = 45;
   // Rays of the hole's edge search start at this distance from the guess, px ...
   double hole_min_radius_px = 2;
   // ... and end at this fraction of the ROI's smaller half-side.
@@ -121,7 +124,8 @@ ImageEllipse FitHoleEllipseAtBestBlob(const HoleFindingOptions& options, const c
 
 // The outline from `origin_px`, expected inside the box of `roi_size` (scaled by
 // outline_box_fraction) around it; three rounds. Rays end 3 px inside the image, where the
-// replicated border would make an edge of its own. Fails with too few inliers.
+// replicated border would make an edge of its own. Fails with fewer inliers than
+// min_inlier_fraction of outline_num_rays.
 ImageEllipse FitOutlineEllipse(const HoleFindingOptions& options, const cv::Mat& image,
                                cv::Point2d origin_px, cv::Size roi_size);
 

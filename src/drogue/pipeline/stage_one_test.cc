@@ -127,7 +127,11 @@ TEST(StageOne, FollowsAConstantMotionByPredictionAndFallsBackToKcfAndDetection) 
       const cv::Rect2d compensated = CompensateBox(
           locator.options().compensation, predicted->box_full_px,
           ResizeScale(predicted->box_full_px.width), f.frame.left.size());
-      EXPECT_EQ(search & compensated, compensated) << f.frame.id;
+      constexpr double kRoundingPx = 1e-9;  // the union and the clipping round
+      EXPECT_LE(search.x, compensated.x + kRoundingPx) << f.frame.id;
+      EXPECT_LE(search.y, compensated.y + kRoundingPx) << f.frame.id;
+      EXPECT_GE(search.br().x, compensated.br().x - kRoundingPx) << f.frame.id;
+      EXPECT_GE(search.br().y, compensated.br().y - kRoundingPx) << f.frame.id;
       const double scale = located[0].located->center.center_in_left_mm->z / predicted->depth_mm;
       EXPECT_GE(search.width, scale * (located[0].located->roi_box_raw_px.width - kCompensationPx))
           << f.frame.id;
