@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <memory>
 #include <optional>
 #include <utility>
 
@@ -13,32 +14,50 @@
 namespace drogue {
 namespace {
 
-// Residual of one edge point for the circle (center C, plane normal (tilt_x, tilt_y, 1),
+// Residual of one edge point for the circle (center C, plane normal n = (tilt_x, tilt_y, 1),
 // radius r): the in-plane distance of the ray's plane crossing from the circle, scaled to
-// pixels by f / Z.
-struct CircleEdgeResidual {
+// pixels by f / Z. Derivatives by hand (the residual is evaluated millions of times a
+// second): with w = C - O, t = n.w / n.d, q = t d - w, s = |q|, Z = O_z + t d_z, residual
+// (s - r) f / Z; dt/dC = n / n.d, dt/dtilt_j = (w_j - t d_j) / n.d, ds = q.(d dt - dw) / s.
+class CircleEdgeResidual : public ceres::SizedCostFunction<1, 3, 2, 1> {
+ public:
   CircleEdgeResidual(const cv::Vec3d& origin, const cv::Vec3d& ray, double focal_px)
       : origin_(origin), ray_(ray), focal_px_(focal_px) {}
 
-  template <typename T>
-  bool operator()(const T* center, const T* tilt, const T* radius, T* residual) const {
-    const T n[3] = {tilt[0], tilt[1], T(1)};
-    T to_center[3], num = T(0), den = T(0);
-    for (int i = 0; i < 3; ++i) {
-      to_center[i] = center[i] - origin_[i];
-      num += n[i] * to_center[i];
-      den += n[i] * ray_[i];
+  // The residual at (center, tilt, radius), and into each non-null jacobian its derivative.
+  double Residual(const double* center, const double* tilt, const double* radius,
+                  double* d_center = nullptr, double* d_tilt = nullptr,
+                  double* d_radius = nullptr) const {
+    const cv::Vec3d n(tilt[0], tilt[1], 1);
+    const cv::Vec3d w = cv::Vec3d(center[0], center[1], center[2]) - origin_;
+    const double den = n.dot(ray_);
+    const double t = n.dot(w) / den;
+    const cv::Vec3d q = t * ray_ - w;
+    const double s = std::sqrt(q.dot(q));
+    const double z = origin_[2] + t * ray_[2];
+    const double k = focal_px_ / z;
+    const double residual = (s - radius[0]) * k;
+    // d residual = (k q.d / s - residual d_z / Z) dt - k q.dw / s.
+    const double per_t = k * q.dot(ray_) / s - residual * ray_[2] / z;
+    if (d_center) {
+      for (int i = 0; i < 3; ++i) d_center[i] = per_t * n[i] / den - k * q[i] / s;
     }
-    const T t = num / den;
-    T squared = T(0);
-    for (int i = 0; i < 3; ++i) {
-      const T offset = t * ray_[i] - to_center[i];
-      squared += offset * offset;
+    if (d_tilt) {
+      for (int j = 0; j < 2; ++j) d_tilt[j] = per_t * (w[j] - t * ray_[j]) / den;
     }
-    residual[0] = (ceres::sqrt(squared) - radius[0]) * focal_px_ / (origin_[2] + t * ray_[2]);
-    return true;
+    if (d_radius) d_radius[0] = -k;
+    return residual;
   }
 
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override {
+    residuals[0] = jacobians ? Residual(parameters[0], parameters[1], parameters[2],
+                                        jacobians[0], jacobians[1], jacobians[2])
+                             : Residual(parameters[0], parameters[1], parameters[2]);
+    return std::isfinite(residuals[0]);
+  }
+
+ private:
   cv::Vec3d origin_, ray_;
   double focal_px_;
 };
@@ -69,20 +88,28 @@ struct CircleProblem {
   std::array<double, 3> center;
   std::array<double, 2> tilt = {0, 0};
   double radius = 0;
-  ceres::Problem problem;
-  std::vector<CircleEdgeResidual> residuals;
+  // The cost functions, declared before `problem`, which refers to them (and does not own
+  // them): they outlive their blocks, also those removed as outliers.
+  std::vector<std::unique_ptr<CircleEdgeResidual>> residuals;
+  std::unique_ptr<ceres::CostFunction> on_axis;  // with an axis point
+  ceres::Problem problem{ProblemOptions()};
   std::vector<ceres::ResidualBlockId> blocks;
+
+  static ceres::Problem::Options ProblemOptions() {
+    ceres::Problem::Options options;
+    options.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+    return options;
+  }
 };
 
 void AddEdgePoints(const Rectification& rect, const std::vector<cv::Point2d>& points_px,
                    const cv::Vec3d& origin, double huber_px, CircleProblem& p) {
   for (const cv::Point2d& q : points_px) {
     const cv::Vec3d ray((q.x - rect.cx_px) / rect.focal_px, (q.y - rect.cy_px) / rect.focal_px, 1);
-    p.residuals.emplace_back(origin, ray, rect.focal_px);
-    p.blocks.push_back(p.problem.AddResidualBlock(
-        new ceres::AutoDiffCostFunction<CircleEdgeResidual, 1, 3, 2, 1>(
-            new CircleEdgeResidual(origin, ray, rect.focal_px)),
-        new ceres::HuberLoss(huber_px), p.center.data(), p.tilt.data(), &p.radius));
+    p.residuals.push_back(std::make_unique<CircleEdgeResidual>(origin, ray, rect.focal_px));
+    p.blocks.push_back(p.problem.AddResidualBlock(p.residuals.back().get(),
+                                                  new ceres::HuberLoss(huber_px), p.center.data(),
+                                                  p.tilt.data(), &p.radius));
   }
 }
 
@@ -110,11 +137,8 @@ InlierFit SolveWithoutOutliers(const CircleFit3dOptions& options, CircleProblem&
     ceres::Solve(solver_options, &p.problem, &summary);
     if (summary.termination_type != ceres::CONVERGENCE) return fit;
     std::vector<double> abs_residuals;
-    for (const CircleEdgeResidual& residual : p.residuals) {
-      double value = 0;
-      residual(p.center.data(), p.tilt.data(), &p.radius, &value);
-      abs_residuals.push_back(std::abs(value));
-    }
+    for (const auto& residual : p.residuals)
+      abs_residuals.push_back(std::abs(residual->Residual(p.center.data(), p.tilt.data(), &p.radius)));
     std::vector<double> sorted;
     for (size_t i = 0; i < p.residuals.size(); ++i) {
       if (inlier[i]) sorted.push_back(abs_residuals[i]);
@@ -200,11 +224,10 @@ CircleFit3d FitCircle3d(const CircleFit3dOptions& options, const Rectification& 
   }
   if (axis_point_rect_mm) {
     // In pixels at the point's depth, times on_axis_weight: stiff against the edges.
-    p.problem.AddResidualBlock(
-        new ceres::AutoDiffCostFunction<OnAxisResidual, 3, 3, 2>(new OnAxisResidual(
-            *axis_point_rect_mm,
-            options.on_axis_weight * rect.focal_px / (*axis_point_rect_mm)[2])),
-        nullptr, p.center.data(), p.tilt.data());
+    p.on_axis = std::make_unique<ceres::AutoDiffCostFunction<OnAxisResidual, 3, 3, 2>>(
+        new OnAxisResidual(*axis_point_rect_mm,
+                           options.on_axis_weight * rect.focal_px / (*axis_point_rect_mm)[2]));
+    p.problem.AddResidualBlock(p.on_axis.get(), nullptr, p.center.data(), p.tilt.data());
   }
   const InlierFit fit = SolveWithoutOutliers(options, p);
   if (!fit.converged) {
