@@ -71,10 +71,10 @@ struct HoleFindingOptions {
   // The outline is searched near the ellipse inscribed in the ROI scaled by each of these
   // (the box around the drogue plus the pipeline's compensation margin; a box from the
   // detector or KCF is a few to 25 percent off the drogue's size), ratios ...
-  std::vector<double> outline_box_fractions = {0.7, 0.8, 0.92, 1.05};
+  std::vector<double> outline_box_fractions = {0.6, 0.7, 0.8, 0.92, 1.05};
   // ... on rays from the ROI center, between these fractions of the ROI's smaller / larger
   // half-side.
-  double outline_min_radius_fraction = 0.6;
+  double outline_min_radius_fraction = 0.5;
   double outline_max_radius_fraction = 1.15;
 
   void Check() const;
@@ -134,7 +134,7 @@ ImageEllipse FitHoleEllipseAtBestBlob(const HoleFindingOptions& options, const c
 // min_relative_strength of their ray's strongest are not candidates: the outline against
 // the background is among a ray's strongest, the texture of the drogue and the background
 // mostly not. Rays end 3 px inside the image, where the replicated border would make an edge
-// of its own. Fails with too few inliers.
+// of its own. Fails with fewer inliers than min_inlier_fraction of num_rays.
 ImageEllipse FitOutlineEllipse(const HoleFindingOptions& options, const cv::Mat& image,
                                cv::Point2d origin_px, cv::Size roi_size,
                                const std::optional<EllipseFitResult>& near_px = std::nullopt);

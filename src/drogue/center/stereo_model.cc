@@ -243,7 +243,10 @@ std::optional<CircleFit3d> FitOutlineCircle(const StereoModelOptions& options,
   const cv::Point2d left_roi_center((roi.left.cols - 1) / 2.0, (roi.left.rows - 1) / 2.0);
   const ImageEllipse left =
       FitOutlineEllipse(options.hole, roi.left, left_roi_center, roi.left.size());
-  if (!left.success) return std::nullopt;
+  // An ellipse that does not fit its own edges is no outline; the 3D fit's outlier rejection
+  // would keep the other image's points alone, whose normal is poorly fixed.
+  if (!left.success || left.ellipse.rms_distance_px > options.max_outline_rms_px)
+    return std::nullopt;
   constexpr int kReduction = 8;
   const cv::Mat left_small = ReduceImage(roi.left, kReduction),
                 right_small = ReduceImage(roi.right, kReduction);  // the same rows
@@ -257,12 +260,26 @@ std::optional<CircleFit3d> FitOutlineCircle(const StereoModelOptions& options,
   if (!match) return std::nullopt;
   const double right_center_x =
       left_roi_center.x + (match->column_px - template_center) * kReduction;
+  // Near the left outline first, so that both images measure the same edge; where that
+  // fails (a whole-ROI disparity pulled by the background), as the left one was found. The
+  // same circle has nearly the same image size in both rectified images (their depths are
+  // equal; only the foreshortening differs, by the angle of the baseline), so a right
+  // ellipse 5% larger or smaller is another edge (the rim's, a band's).
+  constexpr double kMaxSizeMismatch = 0.05;
+  const double left_size_px = left.ellipse.semi_axis1_px + left.ellipse.semi_axis2_px;
+  const auto fits = [&](const ImageEllipse& e) {
+    return e.success && e.ellipse.rms_distance_px <= options.max_outline_rms_px &&
+           std::abs((e.ellipse.semi_axis1_px + e.ellipse.semi_axis2_px) / left_size_px - 1) <=
+               kMaxSizeMismatch;
+  };
+  const cv::Point2d right_origin(right_center_x, left_roi_center.y);
   EllipseFitResult near_left = left.ellipse;
   near_left.center_px.x += right_center_x - left_roi_center.x;
-  const ImageEllipse right =
-      FitOutlineEllipse(options.hole, roi.right, cv::Point2d(right_center_x, left_roi_center.y),
-                        roi.left.size(), near_left);
-  if (!right.success) return std::nullopt;
+  ImageEllipse right =
+      FitOutlineEllipse(options.hole, roi.right, right_origin, roi.left.size(), near_left);
+  if (!fits(right))
+    right = FitOutlineEllipse(options.hole, roi.right, right_origin, roi.left.size());
+  if (!fits(right)) return std::nullopt;
   const CircleFit3d circle =
       FitStereoCircle(options, rect, roi, left, right, hole_center_rect_mm);
   if (!circle.success) return std::nullopt;

@@ -127,7 +127,7 @@ TEST(StageOne, FollowsAConstantMotionByPredictionAndFallsBackToKcfAndDetection) 
       const cv::Rect2d compensated = CompensateBox(
           locator.options().compensation, predicted->box_full_px,
           ResizeScale(predicted->box_full_px.width), f.frame.left.size());
-      constexpr double kRoundingPx = 1e-9;
+      constexpr double kRoundingPx = 1e-9;  // the union and the clipping round
       EXPECT_LE(search.x, compensated.x + kRoundingPx) << f.frame.id;
       EXPECT_LE(search.y, compensated.y + kRoundingPx) << f.frame.id;
       EXPECT_GE(search.br().x, compensated.br().x - kRoundingPx) << f.frame.id;
