@@ -30,16 +30,24 @@ bool FitOnce(const EllipseFitOptions& options, const std::vector<cv::Point2d>& p
 
 }  // namespace
 
-double SampsonDistance(const EllipseFitResult& e, cv::Point2d p) {
-  const double angle = e.angle_deg * CV_PI / 180;
-  const double dx = p.x - e.center_px.x, dy = p.y - e.center_px.y;
-  const double x = std::cos(angle) * dx + std::sin(angle) * dy;
-  const double y = -std::sin(angle) * dx + std::cos(angle) * dy;
-  const double a2 = e.semi_axis1_px * e.semi_axis1_px, b2 = e.semi_axis2_px * e.semi_axis2_px;
-  const double f = x * x / a2 + y * y / b2 - 1;
-  const double gradient = 2 * std::hypot(x / a2, y / b2);
-  return gradient > 0 ? std::abs(f) / gradient : std::sqrt(std::min(a2, b2));
+SampsonDistanceTo::SampsonDistanceTo(const EllipseFitResult& e)
+    : center_px_(e.center_px),
+      cos_(std::cos(e.angle_deg * CV_PI / 180)),
+      sin_(std::sin(e.angle_deg * CV_PI / 180)),
+      a2_(e.semi_axis1_px * e.semi_axis1_px),
+      b2_(e.semi_axis2_px * e.semi_axis2_px) {}
+
+double SampsonDistanceTo::operator()(cv::Point2d p) const {
+  const double dx = p.x - center_px_.x, dy = p.y - center_px_.y;
+  const double x = cos_ * dx + sin_ * dy;
+  const double y = -sin_ * dx + cos_ * dy;
+  const double f = x * x / a2_ + y * y / b2_ - 1;
+  const double gx = x / a2_, gy = y / b2_;  // px-scale values: no need for hypot's care
+  const double gradient = 2 * std::sqrt(gx * gx + gy * gy);
+  return gradient > 0 ? std::abs(f) / gradient : std::sqrt(std::min(a2_, b2_));
 }
+
+double SampsonDistance(const EllipseFitResult& e, cv::Point2d p) { return SampsonDistanceTo(e)(p); }
 
 void RadialEdgeOptions::Check() const {
   CheckInput(std::isfinite(min_radius_px) && min_radius_px >= 0,
@@ -113,7 +121,8 @@ EllipseFitResult FitEllipseToPoints(const EllipseFitOptions& options,
     }
     if (round == options.max_outlier_rounds) break;
     std::vector<double> distances;
-    for (const auto& p : points) distances.push_back(SampsonDistance(result, p));
+    const SampsonDistanceTo distance(result);
+    for (const auto& p : points) distances.push_back(distance(p));
     std::vector<double> sorted = distances;
     std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
     const double max_distance = std::max(options.outlier_min_distance_px,
@@ -126,7 +135,8 @@ EllipseFitResult FitEllipseToPoints(const EllipseFitOptions& options,
     inliers = std::move(kept);
   }
   double sum_squares = 0;
-  for (const auto& p : inliers) sum_squares += SampsonDistance(result, p) * SampsonDistance(result, p);
+  const SampsonDistanceTo distance(result);
+  for (const auto& p : inliers) sum_squares += distance(p) * distance(p);
   result.rms_distance_px = std::sqrt(sum_squares / inliers.size());
   result.num_inliers = static_cast<int>(inliers.size());
   result.success = true;

@@ -87,6 +87,17 @@ struct EllipseFitResult {
 // with F = (x'/a)^2 + (y'/b)^2 - 1 in the ellipse's frame, pixels; accurate near the ellipse.
 double SampsonDistance(const EllipseFitResult& e, cv::Point2d p);
 
+// SampsonDistance to one ellipse, its frame computed once for many points.
+class SampsonDistanceTo {
+ public:
+  explicit SampsonDistanceTo(const EllipseFitResult& e);
+  double operator()(cv::Point2d p) const;
+
+ private:
+  cv::Point2d center_px_;
+  double cos_ = 1, sin_ = 0, a2_ = 1, b2_ = 1;  // axis direction; squared semi-axes, px^2
+};
+
 // Fits an ellipse to `points_px`, then repeatedly refits to the points near the last fit,
 // measuring distances with SampsonDistance.
 EllipseFitResult FitEllipseToPoints(const EllipseFitOptions& options,

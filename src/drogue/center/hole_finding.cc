@@ -17,7 +17,8 @@ namespace {
 std::vector<cv::Point2d> EllipseInliers(const EllipseFitOptions& options, const EllipseFitResult& e,
                                         const std::vector<cv::Point2d>& points) {
   std::vector<double> distances;
-  for (const cv::Point2d& p : points) distances.push_back(SampsonDistance(e, p));
+  const SampsonDistanceTo distance(e);
+  for (const cv::Point2d& p : points) distances.push_back(distance(p));
   std::vector<double> sorted = distances;
   std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
   const double max_distance = std::max(options.outlier_min_distance_px,
@@ -73,10 +74,11 @@ std::vector<cv::Point2d> FirstEdges(const std::vector<RayEdges>& rays) {
 // random first edges (seeded, so repeatable), the one whose rays' nearest candidates are
 // closest, with a distance counted at most blob_fit_distance_px (MSAC; a precise fit beats
 // one that passes near more points); on each ray the candidate nearest it if within that
-// distance. Sampling stops at an ellipse that 95% of the rays support. None when no sample
-// fits.
+// distance. Sampling stops at an ellipse that stop_fraction of the rays support. None when
+// no sample fits.
 std::vector<cv::Point2d> MsacEllipsePoints(const HoleFindingOptions& options,
-                                           const std::vector<RayEdges>& rays) {
+                                           const std::vector<RayEdges>& rays,
+                                           double stop_fraction = 0.95) {
   constexpr int kSample = 6;
   const int n = static_cast<int>(rays.size());
   if (n <= kSample) return {};
@@ -97,13 +99,14 @@ std::vector<cv::Point2d> MsacEllipsePoints(const HoleFindingOptions& options,
     for (int i : indices) sample.push_back(rays[i].front());
     const EllipseFitResult e = FitEllipseToPoints(exact, sample);
     if (!e.success) continue;
+    const SampsonDistanceTo distance(e);
     std::vector<cv::Point2d> supported;
     double cost = 0;
     for (const RayEdges& ray : rays) {
       double nearest_px = max_px;
       std::optional<cv::Point2d> point;
       for (const cv::Point2d& p : ray) {
-        const double d = SampsonDistance(e, p);
+        const double d = distance(p);
         if (d <= nearest_px) {
           nearest_px = d;
           point = p;
@@ -115,7 +118,7 @@ std::vector<cv::Point2d> MsacEllipsePoints(const HoleFindingOptions& options,
     if (cost < best_cost) {
       best_cost = cost;
       best = std::move(supported);
-      if (best.size() >= 0.95 * n) break;
+      if (best.size() >= stop_fraction * n) break;
     }
   }
   if (best.size() <= kSample) best.clear();
@@ -328,10 +331,10 @@ ImageEllipse FitHoleEllipseAtBestBlob(const HoleFindingOptions& options, const c
   for (const DarkBlob& blob : blobs) {
     ImageEllipse candidate = FitHoleEllipse(one_round, image, blob.center_px, max_radius_px);
     if (!candidate.success) continue;
+    const SampsonDistanceTo distance(candidate.ellipse);
     const int score = static_cast<int>(
-        std::count_if(candidate.inliers_px.begin(), candidate.inliers_px.end(), [&](cv::Point2d p) {
-          return SampsonDistance(candidate.ellipse, p) <= options.blob_fit_distance_px;
-        }));
+        std::count_if(candidate.inliers_px.begin(), candidate.inliers_px.end(),
+                      [&](cv::Point2d p) { return distance(p) <= options.blob_fit_distance_px; }));
     if (score > best_score) {
       best = std::move(candidate);
       best_score = score;
@@ -367,11 +370,15 @@ ImageEllipse FitOutlineEllipse(const HoleFindingOptions& options, const cv::Mat&
       // The outline's size is the ROI's only roughly (see the header).
       std::vector<double> fractions = options.outline_box_fractions;
       std::sort(fractions.rbegin(), fractions.rend());
+      // Sampling stops at an ellipse 70% of the rays support: struts, background and the
+      // ROI's border leave an outline 70-90%, and the later rounds refine it.
+      constexpr double kStopFraction = 0.7;
       for (double fraction : fractions) {
         scaled(fraction);
         NearestToEllipseFirst(expected, rays);
         std::vector<cv::Point2d> supported =
-            options.ransac_iterations > 0 ? MsacEllipsePoints(options, rays) : FirstEdges(rays);
+            options.ransac_iterations > 0 ? MsacEllipsePoints(options, rays, kStopFraction)
+                                          : FirstEdges(rays);
         if (supported.size() > points.size()) points = std::move(supported);
         if (points.size() >= options.min_inlier_fraction * options.num_rays) break;
       }
