@@ -32,7 +32,8 @@ std::vector<cv::Point2d> EllipseInliers(const EllipseFitOptions& options, const 
 
 // The candidate edge points of one ray, the likeliest first (front()): for the hole the
 // dark-to-bright edges walking outwards from the first one strong enough relative to the
-// ray's strongest; for the outline every edge, the one nearest the expected ellipse first.
+// ray's strongest; for the outline its strong edges (OutlineRayEdges), the one nearest the
+// expected ellipse first.
 using RayEdges = std::vector<cv::Point2d>;
 
 // RayEdges on each ray from `guess_px` that has an edge strong enough (absolutely).
@@ -74,8 +75,8 @@ std::vector<cv::Point2d> FirstEdges(const std::vector<RayEdges>& rays) {
 // random first edges (seeded, so repeatable), the one whose rays' nearest candidates are
 // closest, with a distance counted at most blob_fit_distance_px (MSAC; a precise fit beats
 // one that passes near more points); on each ray the candidate nearest it if within that
-// distance. Sampling stops at an ellipse that stop_fraction of the rays support. None when
-// no sample fits.
+// distance. Sampling stops at an ellipse that stop_fraction of the rays support (the hole's
+// 0.95). None when no sample fits.
 std::vector<cv::Point2d> MsacEllipsePoints(const HoleFindingOptions& options,
                                            const std::vector<RayEdges>& rays,
                                            double stop_fraction = 0.95) {
