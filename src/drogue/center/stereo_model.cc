@@ -245,8 +245,10 @@ std::optional<CircleFit3d> FitOutlineCircle(const StereoModelOptions& options,
       FitOutlineEllipse(options.hole, roi.left, left_roi_center, roi.left.size());
   // An ellipse that does not fit its own edges is no outline; the 3D fit's outlier rejection
   // would keep the other image's points alone, whose normal is poorly fixed.
-  if (!left.success || left.ellipse.rms_distance_px > options.max_outline_rms_px)
-    return std::nullopt;
+  const auto fits_its_edges = [&](const ImageEllipse& e) {
+    return e.success && e.ellipse.rms_distance_px <= options.max_outline_rms_px;
+  };
+  if (!fits_its_edges(left)) return std::nullopt;
   constexpr int kReduction = 8;
   const cv::Mat left_small = ReduceImage(roi.left, kReduction),
                 right_small = ReduceImage(roi.right, kReduction);  // the same rows
@@ -268,7 +270,7 @@ std::optional<CircleFit3d> FitOutlineCircle(const StereoModelOptions& options,
   constexpr double kMaxSizeMismatch = 0.05;
   const double left_size_px = left.ellipse.semi_axis1_px + left.ellipse.semi_axis2_px;
   const auto fits = [&](const ImageEllipse& e) {
-    return e.success && e.ellipse.rms_distance_px <= options.max_outline_rms_px &&
+    return fits_its_edges(e) &&
            std::abs((e.ellipse.semi_axis1_px + e.ellipse.semi_axis2_px) / left_size_px - 1) <=
                kMaxSizeMismatch;
   };

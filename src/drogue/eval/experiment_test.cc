@@ -11,6 +11,7 @@
 #include "drogue/dataset/results.h"
 #include "drogue/eval/experiment_figures.h"
 #include "drogue/eval/plot.h"
+#include "drogue/eval/test_results.h"
 #include "drogue/sim/scenario_library.h"
 #include "drogue/util/error.h"
 
@@ -34,15 +35,6 @@ GroundTruthRow Row(int frame, double x_mm, double y_mm, cv::Point2d center_px) {
   return row;
 }
 
-FrameResult Result(int frame, const std::string& method, std::optional<cv::Point2d> center_px) {
-  FrameResult r;
-  r.frame = frame;
-  r.method = method;
-  r.ok = center_px.has_value();
-  r.center_px = center_px;
-  return r;
-}
-
 TEST(ErrorByDisplacement, BinsRadialErrorsByTheLargerLateralOffsetFromTheRigAxis) {
   const cv::Point2d axis_mm(50, 0);  // half a 100 mm baseline
   const std::vector<GroundTruthRow> truth = {
@@ -52,13 +44,13 @@ TEST(ErrorByDisplacement, BinsRadialErrorsByTheLargerLateralOffsetFromTheRigAxis
       Row(3, 50 + 250, 0, {400, 400}),    // d = 250 mm -> bin 2
   };
   const std::vector<FrameResult> results = {
-      Result(0, "m", cv::Point2d(103, 104)),  // r = 5
-      Result(1, "m", cv::Point2d(201, 200)),  // r = 1
-      Result(1, "m", cv::Point2d(299, 299)),  // duplicate: ignored
-      Result(2, "m", cv::Point2d(300, 307)),  // r = 7
-      Result(3, "m", std::nullopt),           // lost: not in the errors
-      Result(9, "m", cv::Point2d(0, 0)),      // no ground truth: ignored
-      Result(0, "other", cv::Point2d(100, 100)),
+      TestResult(0, "m", cv::Point2d(103, 104)),  // r = 5
+      TestResult(1, "m", cv::Point2d(201, 200)),  // r = 1
+      TestResult(1, "m", cv::Point2d(299, 299)),  // duplicate: ignored
+      TestResult(2, "m", cv::Point2d(300, 307)),  // r = 7
+      TestResult(3, "m", std::nullopt),           // lost: not in the errors
+      TestResult(9, "m", cv::Point2d(0, 0)),      // no ground truth: ignored
+      TestResult(0, "other", cv::Point2d(100, 100)),
   };
   const std::vector<MethodDisplacement> bins =
       ErrorByDisplacement(truth, results, {"m", "other"}, axis_mm);
@@ -244,9 +236,9 @@ TEST(ExperimentFigures, OverlaysTheFrameOfLargestDisplacementZoomedToItsLargestE
   // Frame 1's largest error is 10 px: a zoom of half-width ceil(1.5 * 10) = 15 px, 31 px
   // wide, enlarged 640 / 31 = 20 times. Frame 0's 2 px error would give 13 px, 49 times.
   const std::vector<FrameResult> results = {
-      Result(0, "m", truth[0].center_px + cv::Point2d(2, 0)),
-      Result(1, "m", truth[1].center_px + cv::Point2d(6, 8)),
-      Result(1, "lost", std::nullopt),
+      TestResult(0, "m", truth[0].center_px + cv::Point2d(2, 0)),
+      TestResult(1, "m", truth[1].center_px + cv::Point2d(6, 8)),
+      TestResult(1, "lost", std::nullopt),
   };
   ExperimentOptions options;
   options.methods = {"m", "lost"};

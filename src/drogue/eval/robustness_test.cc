@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include "drogue/eval/test_results.h"
 #include "drogue/util/error.h"
 
 namespace drogue {
@@ -18,15 +19,6 @@ GroundTruthRow Row(int frame, cv::Point2d center_px) {
   return row;
 }
 
-FrameResult Result(int frame, const std::string& method, std::optional<cv::Point2d> center_px) {
-  FrameResult r;
-  r.frame = frame;
-  r.method = method;
-  r.ok = center_px.has_value();
-  r.center_px = center_px;
-  return r;
-}
-
 TEST(BreakdownByLevel, CountsLostAndWrongFramesAndTheRmsOfEachLevel) {
   // Levels of kSweepFramesPerLevel frame ids each: 0-9, 10-19, 20-29.
   const std::vector<double> levels = {95, 30, 5};
@@ -35,15 +27,15 @@ TEST(BreakdownByLevel, CountsLostAndWrongFramesAndTheRmsOfEachLevel) {
                                              Row(11, {200, 200}), Row(20, {300, 300}),
                                              Row(35, {0, 0})};  // beyond the levels
   const std::vector<FrameResult> results = {
-      Result(0, "m", cv::Point2d(103, 104)),   // 5 px: ok and wrong
-      Result(1, "m", cv::Point2d(201, 200)),   // 1 px
-      Result(1, "m", cv::Point2d(250, 250)),   // duplicate: ignored
-      Result(2, "m", std::nullopt),            // lost
-      Result(10, "m", cv::Point2d(100, 100.5)),  // 0.5 px; frame 11 has no result: lost
-      Result(20, "m", std::nullopt),           // lost
-      Result(5, "m", cv::Point2d(0, 0)),       // no ground truth: ignored
-      Result(35, "m", cv::Point2d(9, 9)),      // beyond the levels: ignored
-      Result(0, "other", cv::Point2d(100, 102)),  // exactly kWrongCenterPx: not wrong
+      TestResult(0, "m", cv::Point2d(103, 104)),      // 5 px: ok and wrong
+      TestResult(1, "m", cv::Point2d(201, 200)),      // 1 px
+      TestResult(1, "m", cv::Point2d(250, 250)),      // duplicate: ignored
+      TestResult(2, "m", std::nullopt),               // lost
+      TestResult(10, "m", cv::Point2d(100, 100.5)),   // 0.5 px; frame 11 has no result: lost
+      TestResult(20, "m", std::nullopt),              // lost
+      TestResult(5, "m", cv::Point2d(0, 0)),          // no ground truth: ignored
+      TestResult(35, "m", cv::Point2d(9, 9)),         // beyond the levels: ignored
+      TestResult(0, "other", cv::Point2d(100, 102)),  // exactly kWrongCenterPx: not wrong
   };
   const std::vector<MethodCurve> curves = BreakdownByLevel(truth, results, {"m", "other"}, levels);
   ASSERT_EQ(curves.size(), 2u);
