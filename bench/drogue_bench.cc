@@ -296,7 +296,7 @@ void BM_KcfTrackingFrame(benchmark::State& state, const std::string& method) {
       continue;
     }
     const LocateResult located =
-        locator.Locate(f.frame.left, f.frame.right, tracker.box_full_px(), depth_hint_mm);
+        locator.Locate(f.frame.left, f.frame.right, tracker.box_full_px(), {depth_hint_mm});
     success &= located.success;
     depth_hint_mm.reset();
     if (located.center.center_in_left_mm) depth_hint_mm = located.center.center_in_left_mm->z;

@@ -40,6 +40,9 @@ struct CenterInput {
   cv::Rect2d box_raw_px;          // the compensated ROI box, raw left pixels
   const RoiPair& roi;             // rectified ROI pair (built when the method needs it)
   const DepthMapResult& depth;    // depth map of the ROI (valid when the method needs depth)
+  // The drogue outline's box predicted from the last frames, raw left px (none when
+  // detecting): stereo-model starts its outline search there.
+  std::optional<cv::Rect2d> expected_outline_box_px = std::nullopt;
 };
 
 // One midline of the paper's stages 2 and 3, for tests and the --debug pictures. Positions

@@ -128,9 +128,10 @@ std::vector<cv::Point2d> MsacEllipsePoints(const HoleFindingOptions& options,
 
 // MsacEllipsePoints, or the first edges when it finds none or ransac_iterations is 0.
 std::vector<cv::Point2d> RobustEllipsePoints(const HoleFindingOptions& options,
-                                             const std::vector<RayEdges>& rays) {
+                                             const std::vector<RayEdges>& rays,
+                                             double stop_fraction = 0.95) {
   std::vector<cv::Point2d> points;
-  if (options.ransac_iterations > 0) points = MsacEllipsePoints(options, rays);
+  if (options.ransac_iterations > 0) points = MsacEllipsePoints(options, rays, stop_fraction);
   return points.empty() ? FirstEdges(rays) : points;
 }
 
@@ -356,14 +357,17 @@ ImageEllipse FitOutlineEllipse(const HoleFindingOptions& options, const cv::Mat&
       options.outline_min_radius_fraction * std::min(roi_size.width, roi_size.height) / 2;
   const double max_radius_px =
       options.outline_max_radius_fraction * std::max(roi_size.width, roi_size.height) / 2;
-  constexpr int kRounds = 3;
+  const int rounds = near_px ? 2 : 3;
   EllipseFitResult expected = near_px.value_or(EllipseFitResult{});
   if (!near_px) expected.center_px = origin_px;
   auto scaled = [&](double fraction) {
     expected.semi_axis1_px = fraction * roi_size.width / 2;
     expected.semi_axis2_px = fraction * roi_size.height / 2;
   };
-  for (int round = 0; round < kRounds; ++round) {
+  // Sampling stops at an ellipse 70% of the rays support: struts, background and the ROI's
+  // border leave an outline 70-90%, and the later rounds refine it.
+  constexpr double kStopFraction = 0.7;
+  for (int round = 0; round < rounds; ++round) {
     std::vector<RayEdges> rays =
         OutlineRayEdges(options, image, expected.center_px, min_radius_px, max_radius_px);
     std::vector<cv::Point2d> points;
@@ -371,9 +375,6 @@ ImageEllipse FitOutlineEllipse(const HoleFindingOptions& options, const cv::Mat&
       // The outline's size is the ROI's only roughly (see the header).
       std::vector<double> fractions = options.outline_box_fractions;
       std::sort(fractions.rbegin(), fractions.rend());
-      // Sampling stops at an ellipse 70% of the rays support: struts, background and the
-      // ROI's border leave an outline 70-90%, and the later rounds refine it.
-      constexpr double kStopFraction = 0.7;
       for (double fraction : fractions) {
         scaled(fraction);
         NearestToEllipseFirst(expected, rays);
@@ -385,7 +386,7 @@ ImageEllipse FitOutlineEllipse(const HoleFindingOptions& options, const cv::Mat&
       }
     } else {
       NearestToEllipseFirst(expected, rays);
-      points = round == 0 ? RobustEllipsePoints(options, rays) : FirstEdges(rays);
+      points = round == 0 ? RobustEllipsePoints(options, rays, kStopFraction) : FirstEdges(rays);
     }
     out.ellipse = FitEllipseToPoints(options.ellipse, points);
     if (!out.ellipse.success) {

@@ -129,8 +129,9 @@ ImageEllipse FitHoleEllipseAtBestBlob(const HoleFindingOptions& options, const c
 // largest first, and keeps the first selection that min_inlier_fraction of the rays support
 // (the drogue's outermost closed edge: concentric edges inside it are as well supported),
 // else the best supported; the others take the edges nearest the last round's ellipse. With
-// `near_px` (the other image's outline where it would lie in this one) the first round
-// selects near it alone, so that both images measure the same edge. Edges weaker than
+// `near_px` (the other image's outline where it would lie in this one, or a predicted one)
+// the first round selects near it alone, so that both images measure the same edge, and
+// there are two rounds: it is a few pixels off at most. Edges weaker than
 // min_relative_strength of their ray's strongest are not candidates: the outline against
 // the background is among a ray's strongest, the texture of the drogue and the background
 // mostly not. Rays end 3 px inside the image, where the replicated border would make an edge

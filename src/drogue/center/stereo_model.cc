@@ -233,21 +233,62 @@ void SetCenter(const CenterInput& input, const CircleFit3d& circle, double corre
   result.sigma_px = std::sqrt(0.5 * correlation * (covariance_px(0, 0) + covariance_px(1, 1)));
 }
 
+// The ellipse inscribed in a raw left box, in left ROI pixels: centered on the box's
+// rectified side midpoints, its axes between them.
+EllipseFitResult InscribedEllipseInRoi(const CenterInput& input, const cv::Rect2d& box_raw_px) {
+  const cv::Point2d c = (box_raw_px.tl() + box_raw_px.br()) / 2;
+  const std::vector<cv::Point2d> sides =
+      Shifted(RawToRectified(input.rig, input.rect, Camera::kLeft,
+                             {{box_raw_px.x, c.y}, {box_raw_px.br().x, c.y},
+                              {c.x, box_raw_px.y}, {c.x, box_raw_px.br().y}}),
+              -cv::Point2d(input.roi.left_roi_rect_px.tl()));
+  const cv::Point2d across = sides[1] - sides[0];
+  EllipseFitResult e;
+  e.center_px = (sides[0] + sides[1] + sides[2] + sides[3]) / 4;
+  e.semi_axis1_px = cv::norm(across) / 2;
+  e.semi_axis2_px = cv::norm(sides[3] - sides[2]) / 2;
+  e.angle_deg = std::atan2(across.y, across.x) * 180 / CV_PI;
+  return e;
+}
+
 // The outline's 3D circle, coaxial with the hole's (its center on the line through
-// `hole_center_rect_mm` along its normal): its ellipse in the left ROI from the ROI center, in
-// the right ROI near the left one shifted by the best whole-ROI disparity (ZNCC of the ROIs
-// reduced by 8); nullopt when a step fails.
+// `hole_center_rect_mm` along its normal): its ellipse in the left ROI near the expected
+// outline box's (CenterInput) or else from the ROI center, in the right ROI near the left one
+// shifted by the best whole-ROI disparity (ZNCC of the ROIs reduced by 8); nullopt when a
+// step fails.
 std::optional<CircleFit3d> FitOutlineCircle(const StereoModelOptions& options,
-                                            const Rectification& rect, const RoiPair& roi,
+                                            const CenterInput& input,
                                             const cv::Vec3d& hole_center_rect_mm) {
+  const RoiPair& roi = input.roi;
   const cv::Point2d left_roi_center((roi.left.cols - 1) / 2.0, (roi.left.rows - 1) / 2.0);
-  const ImageEllipse left =
-      FitOutlineEllipse(options.hole, roi.left, left_roi_center, roi.left.size());
   // An ellipse that does not fit its own edges is no outline; the 3D fit's outlier rejection
   // would keep the other image's points alone, whose normal is poorly fixed.
   const auto fits_its_edges = [&](const ImageEllipse& e) {
     return e.success && e.ellipse.rms_distance_px <= options.max_outline_rms_px;
   };
+  // An ellipse found near an expected one and 5% larger or smaller is another edge (the
+  // rim's, a band's, the background's): the same circle has nearly the same image size in
+  // both rectified images (their depths are equal; only the foreshortening differs, by the
+  // angle of the baseline), and a predicted outline more than 5% off would not be confirmed
+  // (MotionPredictorOptions::max_size_error).
+  constexpr double kMaxSizeMismatch = 0.05;
+  const auto fits_near = [&](const ImageEllipse& e, const EllipseFitResult& expected) {
+    return fits_its_edges(e) &&
+           std::abs((e.ellipse.semi_axis1_px + e.ellipse.semi_axis2_px) /
+                        (expected.semi_axis1_px + expected.semi_axis2_px) -
+                    1) <= kMaxSizeMismatch;
+  };
+  // Near the predicted outline first (one expected ellipse instead of the ROI's fractions);
+  // where that fails, as without one.
+  ImageEllipse left;
+  if (input.expected_outline_box_px) {
+    const EllipseFitResult expected =
+        InscribedEllipseInRoi(input, *input.expected_outline_box_px);
+    left = FitOutlineEllipse(options.hole, roi.left, left_roi_center, roi.left.size(), expected);
+    if (!fits_near(left, expected)) left = {};
+  }
+  if (!left.success)
+    left = FitOutlineEllipse(options.hole, roi.left, left_roi_center, roi.left.size());
   if (!fits_its_edges(left)) return std::nullopt;
   constexpr int kReduction = 8;
   const cv::Mat left_small = ReduceImage(roi.left, kReduction),
@@ -263,27 +304,17 @@ std::optional<CircleFit3d> FitOutlineCircle(const StereoModelOptions& options,
   const double right_center_x =
       left_roi_center.x + (match->column_px - template_center) * kReduction;
   // Near the left outline first, so that both images measure the same edge; where that
-  // fails (a whole-ROI disparity pulled by the background), as the left one was found. The
-  // same circle has nearly the same image size in both rectified images (their depths are
-  // equal; only the foreshortening differs, by the angle of the baseline), so a right
-  // ellipse 5% larger or smaller is another edge (the rim's, a band's).
-  constexpr double kMaxSizeMismatch = 0.05;
-  const double left_size_px = left.ellipse.semi_axis1_px + left.ellipse.semi_axis2_px;
-  const auto fits = [&](const ImageEllipse& e) {
-    return fits_its_edges(e) &&
-           std::abs((e.ellipse.semi_axis1_px + e.ellipse.semi_axis2_px) / left_size_px - 1) <=
-               kMaxSizeMismatch;
-  };
+  // fails (a whole-ROI disparity pulled by the background), as the left one was found.
   const cv::Point2d right_origin(right_center_x, left_roi_center.y);
   EllipseFitResult near_left = left.ellipse;
   near_left.center_px.x += right_center_x - left_roi_center.x;
   ImageEllipse right =
       FitOutlineEllipse(options.hole, roi.right, right_origin, roi.left.size(), near_left);
-  if (!fits(right))
+  if (!fits_near(right, left.ellipse))
     right = FitOutlineEllipse(options.hole, roi.right, right_origin, roi.left.size());
-  if (!fits(right)) return std::nullopt;
+  if (!fits_near(right, left.ellipse)) return std::nullopt;
   const CircleFit3d circle =
-      FitStereoCircle(options, rect, roi, left, right, hole_center_rect_mm);
+      FitStereoCircle(options, input.rect, roi, left, right, hole_center_rect_mm);
   if (!circle.success) return std::nullopt;
   return circle;
 }
@@ -346,7 +377,7 @@ CenterResult StereoModelCenterEstimator::Estimate(const CenterInput& input) cons
           options_.max_hole_axis_blur_anisotropy)
     axis_rect = circle->normal_rect;
   if (const std::optional<CircleFit3d> outline =
-          FitOutlineCircle(options_, input.rect, roi, circle->center_rect_mm)) {
+          FitOutlineCircle(options_, input, circle->center_rect_mm)) {
     if (outline->rms_px <= options_.max_outline_rms_px)
       result.outline_box_px = RawLeftBoxOfCircle(input.rig, input.rect, *outline);
     if (outline->rms_px <= options_.max_outline_axis_rms_px) axis_rect = outline->normal_rect;

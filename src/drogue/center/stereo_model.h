@@ -14,8 +14,9 @@
 // 3. a circle in 3D fitted to the edge points of both images (circle_fit_3d.h), started from
 //    the triangulated ellipse centers; it must explain both images (residual RMS, radius,
 //    distance of its projection from each image's ellipse).
-// The drogue's outline (hole_finding.h; its right-image rays start at the left ROI center
-// shifted by a ZNCC match of the whole reduced ROI) gets the same 3D circle fit, held coaxial
+// The drogue's outline (hole_finding.h; searched near the predicted outline box of
+// CenterInput when there is one, its right-image rays from the left ROI center shifted by a
+// ZNCC match of the whole reduced ROI) gets the same 3D circle fit, held coaxial
 // with the hole's circle (the coupling sits on the rim's axis): its center on the line
 // through the hole's center along its normal. The axis is that normal, fixed by the parallax
 // between the rim and the coupling as well as by the rim's shape (a free rim circle's normal

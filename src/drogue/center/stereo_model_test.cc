@@ -111,6 +111,35 @@ TEST(StereoModelCenter, MeasuresTheOutlineBoxOfANoisyTiltedRender) {
   ExpectOutlineBox(Render(FacingPose({-150, 250, 1900}, 8, -5, 20), true));
 }
 
+// A predicted outline box (CenterInput::expected_outline_box_px) a few pixels off starts the
+// outline search; one far off (an inner ring's size, or the background's) is not taken: the
+// outline is searched as without one.
+void ExpectOutlineBoxFromExpected(double scale, cv::Point2d shift_px) {
+  Frame f = Render(FacingPose({-150, 250, 1900}, 8, -5, 20), true);
+  const cv::Rect2d& truth = f.stereo.box_left_px;
+  const cv::Point2d center = (truth.tl() + truth.br()) / 2 + shift_px;
+  const cv::Size2d size = truth.size() * scale;
+  CenterInput input = f.Input();
+  input.expected_outline_box_px =
+      cv::Rect2d(center - cv::Point2d(size.width, size.height) / 2, size);
+  const CenterResult r = StereoModelCenterEstimator(StereoModelOptions{}).Estimate(input);
+  ASSERT_TRUE(r.success) << r.message;
+  ASSERT_TRUE(r.outline_box_px);
+  EXPECT_NEAR(r.outline_box_px->x, truth.x, kOutlineBoxTolerancePx);
+  EXPECT_NEAR(r.outline_box_px->y, truth.y, kOutlineBoxTolerancePx);
+  EXPECT_NEAR(r.outline_box_px->br().x, truth.br().x, kOutlineBoxTolerancePx);
+  EXPECT_NEAR(r.outline_box_px->br().y, truth.br().y, kOutlineBoxTolerancePx);
+}
+
+TEST(StereoModelCenter, MeasuresTheOutlineBoxFromAPredictedOneAFewPixelsOff) {
+  ExpectOutlineBoxFromExpected(1.02, {3, -2});
+}
+
+TEST(StereoModelCenter, MeasuresTheOutlineBoxDespiteAPredictedOneFarOff) {
+  ExpectOutlineBoxFromExpected(0.75, {0, 0});
+  ExpectOutlineBoxFromExpected(1.3, {20, 0});
+}
+
 // Without the outline (its RMS bounds set below any fit), the axis is the hole's normal only
 // when that is well determined, else none; the center is unaffected.
 StereoModelOptions WithoutOutline(double max_hole_axis_sigma_deg) {

@@ -83,18 +83,17 @@ Locator::Locator(const LocateOptions& options, const StereoRig& rig)
 }
 
 LocateResult Locator::Locate(const cv::Mat& left_raw, const cv::Mat& right_raw,
-                             const cv::Rect2d& box_raw_px,
-                             const std::optional<double>& depth_hint_mm) const {
+                             const cv::Rect2d& box_raw_px, const LocateHint& hint) const {
   Timer total;
   LocateResult out;
-  RunStages(left_raw, right_raw, box_raw_px, depth_hint_mm, out);
+  RunStages(left_raw, right_raw, box_raw_px, hint, out);
   out.timing_ms.emplace_back("total", total.ElapsedMs());
   return out;
 }
 
 void Locator::RunStages(const cv::Mat& left_raw, const cv::Mat& right_raw,
-                        const cv::Rect2d& box_raw_px,
-                        const std::optional<double>& depth_hint_mm, LocateResult& out) const {
+                        const cv::Rect2d& box_raw_px, const LocateHint& hint,
+                        LocateResult& out) const {
   CheckInput(left_raw.type() == CV_8UC1 && right_raw.type() == CV_8UC1,
              "locate: images must be 8-bit gray");
   CheckImageSize(rig_, left_raw.size(), "left image");
@@ -112,12 +111,13 @@ void Locator::RunStages(const cv::Mat& left_raw, const cv::Mat& right_raw,
                           rig_.image_size)
           : (box_raw_px & image);
   if (estimator_->NeedsRoiPair()) {
-    out.roi = MakeRoiPair(HintedRoiOptions(options_, depth_hint_mm), rig_, rect_, left_raw,
+    out.roi = MakeRoiPair(HintedRoiOptions(options_, hint.depth_mm), rig_, rect_, left_raw,
                           right_raw, out.roi_box_raw_px, &maps_);
     lap("roi");
   }
   const cv::Mat empty;
-  const CenterInput input{rig_, rect_, left_raw, right_raw, out.roi_box_raw_px, out.roi, out.depth};
+  const CenterInput input{rig_,    rect_,     left_raw,           right_raw,
+                          out.roi_box_raw_px, out.roi, out.depth, hint.outline_box_px};
   if (estimator_->NeedsDepth()) {
     if (!out.roi.success) {
       out.message = "roi: " + out.roi.message;

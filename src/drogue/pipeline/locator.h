@@ -55,6 +55,15 @@ struct LocateOptions {
   void Check() const;
 };
 
+// What stage 1 expects of this frame from the last ones (tracking); none when detecting.
+struct LocateHint {
+  // The drogue center's depth, mm: narrows the right ROI (depth_hint_tolerance).
+  std::optional<double> depth_mm = std::nullopt;
+  // The drogue outline's box, raw left px: where the outline search of a method that
+  // measures the outline starts (CenterInput::expected_outline_box_px).
+  std::optional<cv::Rect2d> outline_box_px = std::nullopt;
+};
+
 struct LocateResult {
   bool success = false;
   std::string message;
@@ -81,8 +90,7 @@ class Locator {
 
   // Runs the stages on one frame: 8-bit gray images of the rig's size (checked: InputError).
   LocateResult Locate(const cv::Mat& left_raw, const cv::Mat& right_raw,
-                      const cv::Rect2d& box_raw_px,
-                      const std::optional<double>& depth_hint_mm = std::nullopt) const;
+                      const cv::Rect2d& box_raw_px, const LocateHint& hint = {}) const;
 
   // The results-format line of a located frame (a failure is a "lost" frame).
   FrameResult ToFrameResult(int frame, const LocateResult& located) const;
@@ -95,7 +103,7 @@ class Locator {
 
  private:
   void RunStages(const cv::Mat& left_raw, const cv::Mat& right_raw, const cv::Rect2d& box_raw_px,
-                 const std::optional<double>& depth_hint_mm, LocateResult& out) const;
+                 const LocateHint& hint, LocateResult& out) const;
 
   LocateOptions options_;
   StereoRig rig_;

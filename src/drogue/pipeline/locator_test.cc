@@ -36,7 +36,7 @@ TEST(Locator, NarrowsTheRightRoiToTheDepthHintAndFindsTheSameCenter) {
   const cv::Rect2d& box = s.stereo.box_left_px;
   const LocateResult full = locator.Locate(s.left, s.right, box);
   const double depth_mm = s.stereo.ground_truth->center_in_left_mm.z;
-  const LocateResult hinted = locator.Locate(s.left, s.right, box, depth_mm);
+  const LocateResult hinted = locator.Locate(s.left, s.right, box, {depth_mm});
   ASSERT_TRUE(full.success) << full.message;
   ASSERT_TRUE(hinted.success) << hinted.message;
   // 1000-4000 mm against 2120 / 1.25 .. 2120 * 1.25 mm: under half the disparity range.
@@ -52,7 +52,7 @@ TEST(Locator, AWrongDepthHintLosesTheFrameWithoutAGuess) {
   const Scene s = Render();
   const Locator locator(LocateOptions{}, s.rig);
   // The drogue is at ~2.1 m; a hint of 3.9 m searches 3.1-4 m only.
-  const LocateResult located = locator.Locate(s.left, s.right, s.stereo.box_left_px, 3900.0);
+  const LocateResult located = locator.Locate(s.left, s.right, s.stereo.box_left_px, {3900.0});
   EXPECT_FALSE(located.success) << "center " << located.center.center_px;
   LocateOptions bad;
   bad.depth_hint_tolerance = 0;

@@ -122,7 +122,7 @@ LocateResult StageOne::LocateMeasuringOutline(const Locator& locator,
                                               const cv::Rect2d& box_full_px,
                                               const std::optional<double>& depth_hint_mm,
                                               double& retry_ms) const {
-  LocateResult located = locator.Locate(frame.left, frame.right, box_full_px, depth_hint_mm);
+  LocateResult located = locator.Locate(frame.left, frame.right, box_full_px, {depth_hint_mm});
   if (!located.success || located.center.outline_box_px || !locator.MeasuresOutline() ||
       options_.outline_retry_growth == 1)
     return located;
@@ -130,7 +130,7 @@ LocateResult StageOne::LocateMeasuringOutline(const Locator& locator,
   const cv::Size2d size = box_full_px.size() * options_.outline_retry_growth;
   const cv::Rect2d grown = cv::Rect2d(center - cv::Point2d(size.width, size.height) / 2, size) &
                            cv::Rect2d(0, 0, frame.left.cols, frame.left.rows);
-  LocateResult retried = locator.Locate(frame.left, frame.right, grown, depth_hint_mm);
+  LocateResult retried = locator.Locate(frame.left, frame.right, grown, {depth_hint_mm});
   const bool taken = retried.success && retried.center.outline_box_px;
   retry_ms += TotalMs(taken ? located : retried);
   return taken ? retried : located;
@@ -165,7 +165,7 @@ LocatedFrame StageOne::Locate(const Locator& locator, const Dataset::Frame& fram
     }
     if (center && tracker_.tracking() && (center->outline_box_px || predictor_.HasHistory())) {
       predictor_.Measure({center->outline_box_px.value_or(*box), center->center_px,
-                          *depth_hint_mm_});
+                          *depth_hint_mm_, center->outline_box_px.has_value()});
     } else {
       predictor_.Reset();
     }
@@ -173,10 +173,11 @@ LocatedFrame StageOne::Locate(const Locator& locator, const Dataset::Frame& fram
   };
   std::optional<LocateResult>& located = out.located;
   if (const std::optional<MotionPrediction> predicted = Predict(frame.left.size())) {
+    LocateHint hint{predicted->depth_mm};
+    if (predicted->box_is_outline) hint.outline_box_px = predicted->box_full_px;
     located = locator.Locate(
         frame.left, frame.right,
-        SearchBox(*predicted, locator.options().compensation, frame.left.size()),
-        predicted->depth_mm);
+        SearchBox(*predicted, locator.options().compensation, frame.left.size()), hint);
     if (Confirms(*predicted, *located)) {
       const cv::Rect2d box = *located->center.outline_box_px;
       Timer timer;

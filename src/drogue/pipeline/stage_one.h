@@ -84,11 +84,11 @@ class StageOne : public BoxSource {
   // Throws InputError naming the field for bad options, or for an unreadable model.
   explicit StageOne(const StageOneOptions& options);
 
-  // The frame's drogue: the predicted box first (with the predicted depth as the hint),
-  // then the tracked box, with the last frame's center depth as the hint that narrows the
-  // right ROI (LocateOptions::depth_hint_tolerance); when stages 2-3 find no drogue in it,
-  // or nothing is tracked, the detector's candidates in turn (no hint) until one is
-  // verified. Attempts of stages 2-3 other than the one returned are timed as "retry".
+  // The frame's drogue: the predicted box first (with the predicted depth and outline box as
+  // the hint), then the tracked box, with the last frame's center depth as the hint that
+  // narrows the right ROI (LocateOptions::depth_hint_tolerance); when stages 2-3 find no
+  // drogue in it, or nothing is tracked, the detector's candidates in turn (no hint) until
+  // one is verified. Attempts of stages 2-3 other than the one returned are timed as "retry".
   LocatedFrame Locate(const Locator& locator, const Dataset::Frame& frame) override;
 
   // The parts of Locate.

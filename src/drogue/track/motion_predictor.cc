@@ -47,6 +47,7 @@ std::optional<MotionPrediction> MotionPredictor::Predict() const {
   next.box_full_px = cv::Rect2d(box_center.x - scale * b.width / 2,
                                 box_center.y - scale * b.height / 2, scale * b.width,
                                 scale * b.height);
+  next.box_is_outline = last.box_is_outline;
   return next;
 }
 

@@ -34,6 +34,7 @@ struct MotionPrediction {
   cv::Rect2d box_full_px;    // the box around the drogue
   cv::Point2d center_px;     // the drogue's center point
   double depth_mm = 0;       // the depth of the drogue's center, mm
+  bool box_is_outline = false;  // the box is (moved from) a measured outline, not a tracked box
 };
 
 class MotionPredictor {

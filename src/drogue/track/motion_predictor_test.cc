@@ -68,6 +68,17 @@ TEST(MotionPredictor, ExtrapolatesAConstantVelocityFromTwoMeasurements) {
   EXPECT_NEAR(p->box_full_px.width, side, kTolerance);
 }
 
+TEST(MotionPredictor, SaysWhetherThePredictedBoxComesFromAMeasuredOutline) {
+  MotionPredictor predictor({});
+  predictor.Measure({{100, 200, 50, 50}, {125, 225}, 2000, true});
+  predictor.Measure({{110, 195, 50, 50}, {135, 220}, 1990, true});
+  ASSERT_TRUE(predictor.Predict());
+  EXPECT_TRUE(predictor.Predict()->box_is_outline);
+  predictor.Measure({{120, 190, 50, 50}, {145, 215}, 1980, false});  // a tracked box
+  ASSERT_TRUE(predictor.Predict());
+  EXPECT_FALSE(predictor.Predict()->box_is_outline);
+}
+
 TEST(MotionPredictor, PredictsNothingBehindTheCamera) {
   MotionPredictor predictor({});
   predictor.Measure({{0, 0, 40, 40}, {20, 20}, 300});
