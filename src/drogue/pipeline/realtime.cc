@@ -1,6 +1,8 @@
 #include "drogue/pipeline/realtime.h"
 
 #include <chrono>
+#include <exception>
+#include <utility>
 
 namespace drogue {
 
@@ -21,7 +23,13 @@ void RealtimeSource::Read() {
   const Clock::time_point start = Clock::now();
   for (int index = 0;; ++index) {
     Dataset::Frame frame;
-    const bool more = source_.Next(frame);
+    bool more = false;
+    std::exception_ptr error;
+    try {
+      more = source_.Next(frame);
+    } catch (...) {
+      error = std::current_exception();
+    }
     if (more && play_fps_ > 0) {
       std::this_thread::sleep_until(
           start + std::chrono::duration_cast<Clock::duration>(
@@ -29,6 +37,7 @@ void RealtimeSource::Read() {
     }
     const std::lock_guard<std::mutex> lock(mutex_);
     if (!more || stopping_) {
+      error_ = error;
       ended_ = true;
       ready_.notify_all();
       return;
@@ -43,7 +52,10 @@ void RealtimeSource::Read() {
 bool RealtimeSource::Next(Dataset::Frame& frame) {
   std::unique_lock<std::mutex> lock(mutex_);
   ready_.wait(lock, [this] { return newest_.has_value() || ended_; });
-  if (!newest_) return false;
+  if (!newest_) {
+    if (error_) std::rethrow_exception(std::exchange(error_, nullptr));
+    return false;
+  }
   frame = std::move(*newest_);
   newest_.reset();
   return true;

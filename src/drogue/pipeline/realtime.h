@@ -4,6 +4,7 @@
 #pragma once
 
 #include <condition_variable>
+#include <exception>
 #include <mutex>
 #include <optional>
 #include <thread>
@@ -18,7 +19,8 @@ namespace drogue {
 // measures its latency. With `play_fps` > 0 the reader paces the frames as a live camera at
 // that rate would deliver them (frame i not before start + i / play_fps), so that a video
 // file plays as if live; with 0 it reads as fast as the source delivers (a camera paces
-// itself). Frame ids are the source's, so a drop shows as a gap.
+// itself). Frame ids are the source's, so a drop shows as a gap. An exception of the source
+// (an unreadable frame) ends the stream: Next() throws it once the frame before it is taken.
 class RealtimeSource : public FrameSource {
  public:
   RealtimeSource(FrameSource& source, double play_fps);
@@ -40,6 +42,7 @@ class RealtimeSource : public FrameSource {
   mutable std::mutex mutex_;
   std::condition_variable ready_;
   std::optional<Dataset::Frame> newest_;
+  std::exception_ptr error_;  // the source's exception, after newest_
   bool ended_ = false;
   bool stopping_ = false;
   int dropped_ = 0;

@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include "drogue/util/error.h"
+
 namespace drogue {
 namespace {
 
@@ -27,6 +29,33 @@ class CountingSource : public FrameSource {
   int count_;
   int next_ = 0;
 };
+
+// Frames 0 and 1, then the error of an unreadable frame.
+class FailingSource : public CountingSource {
+ public:
+  FailingSource() : CountingSource(3) {}
+  bool Next(Dataset::Frame& frame) override {
+    if (++calls_ == 3) throw InputError("frame 2: unreadable");
+    return CountingSource::Next(frame);
+  }
+
+ private:
+  int calls_ = 0;
+};
+
+TEST(RealtimeSource, EndsWithTheSourcesErrorInsteadOfTerminating) {
+  FailingSource source;
+  RealtimeSource live(source, 0);
+  Dataset::Frame frame;
+  int frames = 0;
+  try {
+    while (live.Next(frame)) ++frames;
+    FAIL() << "no exception";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "frame 2: unreadable");
+  }
+  EXPECT_EQ(frames + live.dropped(), 2);
+}
 
 TEST(RealtimeSource, AConsumerThatFallsBehindGetsTheNewestFrameAndTheRestAreDropped) {
   CountingSource source(5);
