@@ -39,11 +39,12 @@ struct DetectorOptions {
   double max_box_px = 900;       // largest outline box side searched, full px (≈ 0.75 m)
   double scale_step = 1.1892;    // size ratio of consecutive pyramid levels (2^(1/4))
   int stride_px = 2;             // window step, pyramid-level px
-  // Boosted score a window needs (0 = the boosting decision). Chosen for recall on validation
-  // renders of the committed model, held out from training and from the evaluation: well
-  // below every drogue's score there, above most false detections (`drogue train-detector
-  // --evaluate-only --eval-seed 2000003 --eval-positives 50 --thresholds 10,20,30` gives the
-  // recall and false positives at each threshold).
+  // Boosted score a window needs (0 = the boosting decision). Chosen on validation renders
+  // of the committed model, held out from training and from the evaluation: below the score
+  // of nearly every drogue there (the rare lower one is a weak candidate of stage_one.h),
+  // above nearly every false detection (`drogue train-detector --evaluate-only --eval-seed
+  // 2000003 --eval-positives 50 --thresholds 10,20,30` gives the recall and false positives
+  // at each threshold).
   double score_threshold = 20;
   double nms_iou = 0.3;          // a box overlapping a better one above this IoU is dropped
   int max_detections = 10;       // detections returned at most, count

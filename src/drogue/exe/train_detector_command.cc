@@ -23,8 +23,8 @@
 namespace drogue {
 namespace {
 
-// Upper limits of the count flags: far beyond a useful training (the defaults are 200
-// renders, 200 trees, 2 rounds), low enough that a typo cannot start a run of days.
+// Upper limits of the count flags: far beyond a useful training (the defaults are 400
+// renders, 400 trees, 3 rounds), low enough that a typo cannot start a run of days.
 constexpr long long kMaxRenders = 100000;
 constexpr long long kMaxTrees = 10000;
 constexpr long long kMaxRounds = 100;
@@ -202,8 +202,16 @@ void AddTrainDetectorCommand(CLI::App& app) {
   cmd->add_option("--trees", args->training.boost.num_trees, "Boosted trees")
       ->check(IntegerIn(1, kMaxTrees))
       ->capture_default_str();
+  cmd->add_option("--depth", args->training.boost.max_depth, "Levels of each boosted tree")
+      ->check(IntegerIn(1, 8))
+      ->capture_default_str();
   cmd->add_option("--rounds", args->training.bootstrap_rounds, "Hard-negative mining rounds")
       ->check(IntegerIn(0, kMaxRounds))
+      ->capture_default_str();
+  cmd->add_option("--photo-scales", args->training.photo_scales,
+                  "Sizes at which the training photographs are negatives, factors")
+      ->delimiter(',')
+      ->check(NumberIn(0.1, 10))
       ->capture_default_str();
   cmd->add_flag("--evaluate-only", args->evaluate_only,
                 "Only evaluate the model given by --model (default: the committed one)");

@@ -71,11 +71,11 @@ void CropWindowFeatures(const cv::Mat& gray, cv::Point2d center_px, double objec
 
 struct DetectorTrainingOptions {
   std::uint64_t seed = 1;             // seed of every random draw
-  // Distances 1.5-4 m, attitude +-15 deg, supersampling 2, none randomized (the committed
-  // model's set; a randomized share has not yet given a better model, README).
-  SceneOptions scenes{1500, 4000, 15, 2, 0};
-  int positive_renders = 200;         // renders with the drogue, count
-  int negative_renders = 16;          // renders without the drogue, count
+  // Distances 1.5-4 m, attitude +-15 deg, supersampling 2, half the renders with the
+  // randomized appearance. The defaults are the committed model's training set.
+  SceneOptions scenes{1500, 4000, 15, 2, 0.5};
+  int positive_renders = 400;         // renders with the drogue, count
+  int negative_renders = 40;          // renders without the drogue, count
   int jitters = 3;                    // crops per positive render (each also mirrored)
   double jitter_shift = 0.05;         // largest crop center shift, fraction of box side
   double jitter_scale = 0.1;          // largest crop size change, fraction (the scan's
@@ -83,9 +83,9 @@ struct DetectorTrainingOptions {
   std::vector<double> photo_scales = {1, 2};  // sizes at which TrainingPhotos() are
                                              // negatives (empty: none), factor
   int random_negatives_per_image = 150;  // random negative windows per image, count
-  int bootstrap_rounds = 2;           // hard-negative mining rounds, count
+  int bootstrap_rounds = 3;           // hard-negative mining rounds, count
   int hard_negatives_per_round = 6000;   // most hard negatives added per round, count
-  BoostTrainingOptions boost;
+  BoostTrainingOptions boost{400};    // 400 trees (of depth 2)
   DetectorOptions scan;               // the scan of hard-negative mining (its model_path
                                       // and score_threshold are not used)
   double mining_threshold = 0;        // false detections scoring above are hard negatives
