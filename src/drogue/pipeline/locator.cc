@@ -116,8 +116,8 @@ void Locator::RunStages(const cv::Mat& left_raw, const cv::Mat& right_raw,
     lap("roi");
   }
   const cv::Mat empty;
-  const CenterInput input{rig_,    rect_,     left_raw,           right_raw,
-                          out.roi_box_raw_px, out.roi, out.depth, hint.outline_box_px};
+  const CenterInput input{rig_, rect_, left_raw, right_raw, out.roi_box_raw_px,
+                          out.roi, out.depth, hint.outline_box_px};
   if (estimator_->NeedsDepth()) {
     if (!out.roi.success) {
       out.message = "roi: " + out.roi.message;
