@@ -144,11 +144,11 @@ double EllipseRadiusPx(const EllipseFitResult& e, cv::Point2d direction) {
 }
 
 // The edges on each ray from `origin` (between min_radius_px and max_radius_px, ending
-// kBorderPx inside the image) of at least min_relative_strength of the ray's strongest,
+// kBorderPx inside the image) of at least `min_relative_strength` of the ray's strongest,
 // outwards; rays without one are left out.
 std::vector<RayEdges> OutlineRayEdges(const HoleFindingOptions& options, const cv::Mat& image,
                                       cv::Point2d origin, double min_radius_px,
-                                      double max_radius_px) {
+                                      double max_radius_px, double min_relative_strength) {
   constexpr double kBorderPx = 3;
   SubpixelEdgeOptions edge;
   edge.min_strength = options.min_edge_strength;
@@ -171,7 +171,7 @@ std::vector<RayEdges> OutlineRayEdges(const HoleFindingOptions& options, const c
     for (const SubpixelEdge& e : edges) strongest = std::max(strongest, e.strength);
     RayEdges ray;
     for (const SubpixelEdge& e : edges)
-      if (e.strength >= options.min_relative_strength * strongest) ray.push_back(e.point_px);
+      if (e.strength >= min_relative_strength * strongest) ray.push_back(e.point_px);
     if (!ray.empty()) rays.push_back(std::move(ray));
   }
   return rays;
@@ -215,6 +215,9 @@ void HoleFindingOptions::Check() const {
   CheckInput(std::isfinite(min_relative_strength) && min_relative_strength >= 0 &&
                  min_relative_strength <= 1,
              "stereo-model: hole.min_relative_strength must be in [0, 1]");
+  CheckInput(std::isfinite(near_min_relative_strength) && near_min_relative_strength >= 0 &&
+                 near_min_relative_strength <= 1,
+             "stereo-model: hole.near_min_relative_strength must be in [0, 1]");
   CheckInput(std::isfinite(edge_smoothing_px) && edge_smoothing_px >= 0,
              "stereo-model: hole.edge_smoothing_px must be >= 0");
   ellipse.Check();
@@ -368,8 +371,9 @@ ImageEllipse FitOutlineEllipse(const HoleFindingOptions& options, const cv::Mat&
   // border leave an outline 70-90%, and the later rounds refine it.
   constexpr double kStopFraction = 0.7;
   for (int round = 0; round < rounds; ++round) {
-    std::vector<RayEdges> rays =
-        OutlineRayEdges(options, image, expected.center_px, min_radius_px, max_radius_px);
+    std::vector<RayEdges> rays = OutlineRayEdges(
+        options, image, expected.center_px, min_radius_px, max_radius_px,
+        near_px ? options.near_min_relative_strength : options.min_relative_strength);
     std::vector<cv::Point2d> points;
     if (round == 0 && !near_px) {
       // The outline's size is the ROI's only roughly (see the header).

@@ -57,6 +57,11 @@ struct HoleFindingOptions {
   // ... and at least this fraction of the ray's strongest edge (the hole's: of the same
   // polarity), ratio.
   double min_relative_strength = 0.3;
+  // The outline's search near a given ellipse (FitOutlineEllipse's near_px) takes edges
+  // down to this fraction of the ray's strongest: it picks them by nearness, and a drogue's
+  // outline can be weaker than its own inner rings' edges (a light band on a mid-gray
+  // background), ratio.
+  double near_min_relative_strength = 0.15;
   // Gaussian smoothing of the ray profiles before differentiating, px.
   double edge_smoothing_px = 1.0;
   // Ellipse fits (hole and outline) and their outlier rejection.
@@ -132,9 +137,9 @@ ImageEllipse FitHoleEllipseAtBestBlob(const HoleFindingOptions& options, const c
 // `near_px` (the other image's outline where it would lie in this one, or a predicted one)
 // the first round selects near it alone, so that both images measure the same edge, and
 // there are two rounds: it is a few pixels off at most. Edges weaker than
-// min_relative_strength of their ray's strongest are not candidates: the outline against
-// the background is among a ray's strongest, the texture of the drogue and the background
-// mostly not. Rays end 3 px inside the image, where the replicated border would make an edge
+// min_relative_strength (near_px: near_min_relative_strength) of their ray's strongest are
+// not candidates: the outline against the background is among a ray's strongest, the
+// texture of the drogue and the background mostly not. Rays end 3 px inside the image, where the replicated border would make an edge
 // of its own. Fails with fewer inliers than min_inlier_fraction of num_rays.
 ImageEllipse FitOutlineEllipse(const HoleFindingOptions& options, const cv::Mat& image,
                                cv::Point2d origin_px, cv::Size roi_size,

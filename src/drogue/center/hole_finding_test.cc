@@ -148,5 +148,39 @@ TEST(HoleFinding, OutlineInAnROIMuchLargerThanTheDrogue) {
                std::abs(missed.ellipse.semi_axis2_px - kOutlineRadiusPx) < 1);
 }
 
+// A drogue whose outline (radius 70, a light band 130 on a background of 100) is weaker
+// than its inner ring's edges (a dark band 10 between radii 40 and 52): 30 gray levels
+// against 120, a quarter of the ray's strongest edge.
+constexpr double kWeakOutlineRadiusPx = 70;
+const cv::Point2d kWeakOutlineCenterPx(99.6, 101.3);
+double WeakOutline(double u, double v) {
+  const double r = std::hypot(u - kWeakOutlineCenterPx.x, v - kWeakOutlineCenterPx.y);
+  if (r > kWeakOutlineRadiusPx) return 100;
+  return r >= 40 && r <= 52 ? 10 : 130;
+}
+
+TEST(HoleFinding, WeakOutlineNearAGivenEllipse) {
+  const cv::Mat image = Render(cv::Size(200, 200), WeakOutline);
+  EllipseFitResult near;  // 3 px off in position and size, as the other image's outline
+  near.center_px = kWeakOutlineCenterPx + cv::Point2d(2, -2);
+  near.semi_axis1_px = near.semi_axis2_px = kWeakOutlineRadiusPx + 3;
+  const cv::Point2d roi_center((image.cols - 1) / 2.0, (image.rows - 1) / 2.0);
+  const HoleFindingOptions options;
+  const ImageEllipse outline = FitOutlineEllipse(options, image, roi_center, image.size(), near);
+  ASSERT_TRUE(outline.success) << outline.message;
+  EXPECT_NEAR(outline.ellipse.center_px.x, kWeakOutlineCenterPx.x, 0.1);
+  EXPECT_NEAR(outline.ellipse.center_px.y, kWeakOutlineCenterPx.y, 0.1);
+  EXPECT_NEAR(outline.ellipse.semi_axis1_px, kWeakOutlineRadiusPx, 0.5);
+  EXPECT_NEAR(outline.ellipse.semi_axis2_px, kWeakOutlineRadiusPx, 0.5);
+
+  // With the first search's fraction, the outline's edges are no candidates.
+  HoleFindingOptions strict = options;
+  strict.near_min_relative_strength = strict.min_relative_strength;
+  const ImageEllipse missed = FitOutlineEllipse(strict, image, roi_center, image.size(), near);
+  EXPECT_FALSE(missed.success &&
+               std::abs(missed.ellipse.semi_axis1_px - kWeakOutlineRadiusPx) < 1 &&
+               std::abs(missed.ellipse.semi_axis2_px - kWeakOutlineRadiusPx) < 1);
+}
+
 }  // namespace
 }  // namespace drogue
