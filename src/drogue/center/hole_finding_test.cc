@@ -113,6 +113,23 @@ TEST(HoleFinding, EdgeBlurAnisotropyIsMotionBlur) {
   EXPECT_GT(std::abs(blurred_hole.ellipse.semi_axis1_px - blurred_hole.ellipse.semi_axis2_px), 0.3);
 }
 
+// The outline found is the circle of `radius_px` about `center_px`: its center to 0.1 px, its
+// semi-axes to 0.5 px (an edge a few pixels outside the outline shifts the outline's edge
+// under the blur by tenths of a pixel; on opposite sides alike, so the center stays).
+void ExpectOutline(const ImageEllipse& outline, cv::Point2d center_px, double radius_px) {
+  ASSERT_TRUE(outline.success) << outline.message;
+  EXPECT_NEAR(outline.ellipse.center_px.x, center_px.x, 0.1);
+  EXPECT_NEAR(outline.ellipse.center_px.y, center_px.y, 0.1);
+  EXPECT_NEAR(outline.ellipse.semi_axis1_px, radius_px, 0.5);
+  EXPECT_NEAR(outline.ellipse.semi_axis2_px, radius_px, 0.5);
+}
+
+// Whether `e` found a circle of `radius_px` (both semi-axes within 1 px).
+bool FoundRadius(const ImageEllipse& e, double radius_px) {
+  return e.success && std::abs(e.ellipse.semi_axis1_px - radius_px) < 1 &&
+         std::abs(e.ellipse.semi_axis2_px - radius_px) < 1;
+}
+
 // A drogue whose outline (radius 68 px, a bright rim ring 230 from 58 px out) lies at 0.7
 // of the ROI's half-size, off the ROI's center, on a background of vertical stripes (90 /
 // 170, 12 px period) whose edges are as strong as the outline's: a detector box 30% too
@@ -130,22 +147,14 @@ TEST(HoleFinding, OutlineInAnROIMuchLargerThanTheDrogue) {
   const cv::Mat image = Render(cv::Size(200, 190), DrogueOnStripes);
   const cv::Point2d roi_center((image.cols - 1) / 2.0, (image.rows - 1) / 2.0);
   const HoleFindingOptions options;
-  const ImageEllipse outline = FitOutlineEllipse(options, image, roi_center, image.size());
-  ASSERT_TRUE(outline.success) << outline.message;
-  EXPECT_NEAR(outline.ellipse.center_px.x, kOutlineCenterPx.x, 0.1);
-  EXPECT_NEAR(outline.ellipse.center_px.y, kOutlineCenterPx.y, 0.1);
-  // A stripe edge a few pixels outside the outline shifts the outline's edge under the blur
-  // by tenths of a pixel; on opposite sides alike, so the center stays.
-  EXPECT_NEAR(outline.ellipse.semi_axis1_px, kOutlineRadiusPx, 0.5);
-  EXPECT_NEAR(outline.ellipse.semi_axis2_px, kOutlineRadiusPx, 0.5);
+  ExpectOutline(FitOutlineEllipse(options, image, roi_center, image.size()), kOutlineCenterPx,
+                kOutlineRadiusPx);
 
   // Expected at 0.92 of the ROI only, the search takes the stripes' edges.
   HoleFindingOptions one_size = options;
   one_size.outline_box_fractions = {0.92};
-  const ImageEllipse missed = FitOutlineEllipse(one_size, image, roi_center, image.size());
-  EXPECT_FALSE(missed.success &&
-               std::abs(missed.ellipse.semi_axis1_px - kOutlineRadiusPx) < 1 &&
-               std::abs(missed.ellipse.semi_axis2_px - kOutlineRadiusPx) < 1);
+  EXPECT_FALSE(
+      FoundRadius(FitOutlineEllipse(one_size, image, roi_center, image.size()), kOutlineRadiusPx));
 }
 
 // A drogue whose outline (radius 70, a light band 130 on a background of 100) is weaker
@@ -166,20 +175,14 @@ TEST(HoleFinding, WeakOutlineNearAGivenEllipse) {
   near.semi_axis1_px = near.semi_axis2_px = kWeakOutlineRadiusPx + 3;
   const cv::Point2d roi_center((image.cols - 1) / 2.0, (image.rows - 1) / 2.0);
   const HoleFindingOptions options;
-  const ImageEllipse outline = FitOutlineEllipse(options, image, roi_center, image.size(), near);
-  ASSERT_TRUE(outline.success) << outline.message;
-  EXPECT_NEAR(outline.ellipse.center_px.x, kWeakOutlineCenterPx.x, 0.1);
-  EXPECT_NEAR(outline.ellipse.center_px.y, kWeakOutlineCenterPx.y, 0.1);
-  EXPECT_NEAR(outline.ellipse.semi_axis1_px, kWeakOutlineRadiusPx, 0.5);
-  EXPECT_NEAR(outline.ellipse.semi_axis2_px, kWeakOutlineRadiusPx, 0.5);
+  ExpectOutline(FitOutlineEllipse(options, image, roi_center, image.size(), near),
+                kWeakOutlineCenterPx, kWeakOutlineRadiusPx);
 
   // With the first search's fraction, the outline's edges are no candidates.
   HoleFindingOptions strict = options;
   strict.near_min_relative_strength = strict.min_relative_strength;
-  const ImageEllipse missed = FitOutlineEllipse(strict, image, roi_center, image.size(), near);
-  EXPECT_FALSE(missed.success &&
-               std::abs(missed.ellipse.semi_axis1_px - kWeakOutlineRadiusPx) < 1 &&
-               std::abs(missed.ellipse.semi_axis2_px - kWeakOutlineRadiusPx) < 1);
+  EXPECT_FALSE(FoundRadius(FitOutlineEllipse(strict, image, roi_center, image.size(), near),
+                           kWeakOutlineRadiusPx));
 }
 
 }  // namespace
