@@ -21,6 +21,12 @@ double TotalMs(const LocateResult& located) {
   return located.timing_ms.empty() ? 0 : located.timing_ms.back().second;
 }
 
+// The box of `size` centered on `box`'s center.
+cv::Rect2d BoxOfSizeAbout(const cv::Rect2d& box, cv::Size2d size) {
+  const cv::Point2d center = (box.tl() + box.br()) / 2;
+  return {center - cv::Point2d(size.width, size.height) / 2, size};
+}
+
 }  // namespace
 
 void StageOneOptions::Check() const {
@@ -110,9 +116,9 @@ cv::Rect2d StageOne::SearchBox(const MotionPrediction& prediction,
   cv::Rect2d box = CompensateBox(compensation, outline & image, ResizeScale(outline.width),
                                  image_size);
   if (found_box_) {
-    const cv::Size2d size = found_box_->size_px * (found_box_->depth_mm / prediction.depth_mm);
-    const cv::Point2d center = (outline.tl() + outline.br()) / 2;
-    box |= cv::Rect2d(center - cv::Point2d(size.width, size.height) / 2, size) & image;
+    box |= BoxOfSizeAbout(outline,
+                          found_box_->size_px * (found_box_->depth_mm / prediction.depth_mm)) &
+           image;
   }
   return box;
 }
@@ -120,17 +126,16 @@ cv::Rect2d StageOne::SearchBox(const MotionPrediction& prediction,
 LocateResult StageOne::LocateMeasuringOutline(const Locator& locator,
                                               const Dataset::Frame& frame,
                                               const cv::Rect2d& box_full_px,
-                                              const std::optional<double>& depth_hint_mm,
+                                              const LocateHint& hint,
                                               double& retry_ms) const {
-  LocateResult located = locator.Locate(frame.left, frame.right, box_full_px, {depth_hint_mm});
+  LocateResult located = locator.Locate(frame.left, frame.right, box_full_px, hint);
   if (!located.success || located.center.outline_box_px || !locator.MeasuresOutline() ||
       options_.outline_retry_growth == 1)
     return located;
-  const cv::Point2d center = (box_full_px.tl() + box_full_px.br()) / 2;
-  const cv::Size2d size = box_full_px.size() * options_.outline_retry_growth;
-  const cv::Rect2d grown = cv::Rect2d(center - cv::Point2d(size.width, size.height) / 2, size) &
-                           cv::Rect2d(0, 0, frame.left.cols, frame.left.rows);
-  LocateResult retried = locator.Locate(frame.left, frame.right, grown, {depth_hint_mm});
+  const cv::Rect2d grown =
+      BoxOfSizeAbout(box_full_px, box_full_px.size() * options_.outline_retry_growth) &
+      cv::Rect2d(0, 0, frame.left.cols, frame.left.rows);
+  LocateResult retried = locator.Locate(frame.left, frame.right, grown, hint);
   const bool taken = retried.success && retried.center.outline_box_px;
   retry_ms += TotalMs(taken ? located : retried);
   return taken ? retried : located;
@@ -194,7 +199,7 @@ LocatedFrame StageOne::Locate(const Locator& locator, const Dataset::Frame& fram
   note(tracked.message);
   if (tracked.box_full_px) {
     located =
-        LocateMeasuringOutline(locator, frame, *tracked.box_full_px, depth_hint_mm_, retry_ms);
+        LocateMeasuringOutline(locator, frame, *tracked.box_full_px, {depth_hint_mm_}, retry_ms);
     if (located->success) {
       note(Found(frame.left, *tracked.box_full_px, located->center.outline_box_px));
       return finish(tracked.box_full_px);
@@ -210,7 +215,7 @@ LocatedFrame StageOne::Locate(const Locator& locator, const Dataset::Frame& fram
   for (const Candidate& candidate : detected.candidates) {
     if (located) retry_ms += TotalMs(*located);  // the attempt this one replaces
     located =
-        LocateMeasuringOutline(locator, frame, candidate.box_full_px, std::nullopt, retry_ms);
+        LocateMeasuringOutline(locator, frame, candidate.box_full_px, {}, retry_ms);
     if (Verifies(candidate, located->success, located->center.confidence)) {
       note(Found(frame.left, candidate.box_full_px, located->center.outline_box_px));
       return finish(candidate.box_full_px, true);

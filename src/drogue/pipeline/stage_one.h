@@ -124,8 +124,7 @@ class StageOne : public BoxSource {
   // grown by outline_retry_growth when they find the drogue without its outline; the
   // attempt not returned is added to `retry_ms`.
   LocateResult LocateMeasuringOutline(const Locator& locator, const Dataset::Frame& frame,
-                                      const cv::Rect2d& box_full_px,
-                                      const std::optional<double>& depth_hint_mm,
+                                      const cv::Rect2d& box_full_px, const LocateHint& hint,
                                       double& retry_ms) const;
   // Stages 2-3 did not find the drogue in the tracked box: stop tracking.
   void Lost() { tracker_.MarkLost(); }

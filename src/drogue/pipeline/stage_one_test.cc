@@ -172,7 +172,7 @@ TEST(StageOne, MeasuresTheOutlineAgainInAGrownBoxWhenTheBoxCutsIt) {
   no_retry.outline_retry_growth = 1;
   double retry_ms = 0;
   const LocateResult cut =
-      StageOne(no_retry).LocateMeasuringOutline(locator, frame, small, std::nullopt, retry_ms);
+      StageOne(no_retry).LocateMeasuringOutline(locator, frame, small, {}, retry_ms);
   ASSERT_TRUE(cut.success) << cut.message;  // the hole is inside
   EXPECT_FALSE(cut.center.outline_box_px);
   EXPECT_EQ(retry_ms, 0);
@@ -181,7 +181,7 @@ TEST(StageOne, MeasuresTheOutlineAgainInAGrownBoxWhenTheBoxCutsIt) {
   StageOneOptions retry;
   retry.outline_retry_growth = 1.3;
   const LocateResult grown =
-      StageOne(retry).LocateMeasuringOutline(locator, frame, small, std::nullopt, retry_ms);
+      StageOne(retry).LocateMeasuringOutline(locator, frame, small, {}, retry_ms);
   ASSERT_TRUE(grown.success) << grown.message;
   ASSERT_TRUE(grown.center.outline_box_px);
   EXPECT_GT(retry_ms, 0);  // the first attempt's time
