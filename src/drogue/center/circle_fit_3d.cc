@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <complex>
 #include <memory>
 #include <optional>
 #include <utility>
@@ -23,6 +24,13 @@ class CircleEdgeResidual : public ceres::SizedCostFunction<1, 3, 2, 1> {
  public:
   CircleEdgeResidual(const cv::Vec3d& origin, const cv::Vec3d& ray, double focal_px)
       : origin_(origin), ray_(ray), focal_px_(focal_px) {}
+
+  // The point where the ray crosses the circle's plane (center, tilt), mm.
+  cv::Vec3d PlanePoint(const double* center, const double* tilt) const {
+    const cv::Vec3d n(tilt[0], tilt[1], 1);
+    const cv::Vec3d w = cv::Vec3d(center[0], center[1], center[2]) - origin_;
+    return origin_ + n.dot(w) / n.dot(ray_) * ray_;
+  }
 
   // The residual at (center, tilt, radius), and into each non-null jacobian its derivative.
   double Residual(const double* center, const double* tilt, const double* radius,
@@ -121,6 +129,7 @@ struct InlierFit {
   bool converged = false;
   int num_points = 0;
   double sum_squares = 0;
+  std::vector<bool> inlier;  // per residual, in the order they were added
 };
 
 InlierFit SolveWithoutOutliers(const CircleFit3dOptions& options, CircleProblem& p) {
@@ -161,8 +170,60 @@ InlierFit SolveWithoutOutliers(const CircleFit3dOptions& options, CircleProblem&
     }
     if (!changed || fit.num_points < 12) break;
   }
+  fit.inlier = std::move(inlier);
   fit.converged = true;
   return fit;
+}
+
+// Sets out.residual_correlation and out.vertical_disagreement_px from the solved `p`'s
+// inliers, the first `num_left` residuals the left image's. Per image, with the inliers'
+// residuals r_i at the angles a_i of their plane points about the center (r_i > 0 outside
+// the circle): the power at harmonic k, |sum r_i exp(-i k a_i)|^2 / n, over the variance
+// sum r_i^2 / n; and the offset 2 / n sum r_i u_i of the image's points, u_i the unit vector
+// from the center to the plane point (a shift d of every point gives r_i = d.u_i).
+void SetResidualShape(const CircleProblem& p, const InlierFit& fit, size_t num_left,
+                      CircleFit3d& out) {
+  constexpr int kLowestHarmonic = 3, kHighestHarmonic = 6;
+  const cv::Vec3d n = out.normal_rect;
+  const cv::Vec3d e1 =
+      cv::normalize(n.cross(std::abs(n[0]) < 0.9 ? cv::Vec3d(1, 0, 0) : cv::Vec3d(0, 1, 0)));
+  const cv::Vec3d e2 = n.cross(e1);
+  double ratio_sum = 0;
+  int images_with_spectrum = 0;
+  double vertical_offset_px[2] = {0, 0};
+  for (int image = 0; image < 2; ++image) {
+    std::vector<double> angles, residuals;
+    cv::Vec3d offset(0, 0, 0);
+    for (size_t i = image ? num_left : 0; i < (image ? p.residuals.size() : num_left); ++i) {
+      if (!fit.inlier[i]) continue;
+      const cv::Vec3d u =
+          cv::normalize(p.residuals[i]->PlanePoint(p.center.data(), p.tilt.data()) -
+                        out.center_rect_mm);
+      const double r = p.residuals[i]->Residual(p.center.data(), p.tilt.data(), &p.radius);
+      angles.push_back(std::atan2(u.dot(e2), u.dot(e1)));
+      residuals.push_back(r);
+      offset += r * u;
+    }
+    const double count = static_cast<double>(residuals.size());
+    if (residuals.empty()) continue;
+    vertical_offset_px[image] = 2 * offset[1] / count;
+    double variance = 0;
+    for (double r : residuals) variance += r * r / count;
+    // A harmonic needs more points than twice its order to be measured.
+    if (residuals.size() <= 2 * kHighestHarmonic || !(variance > 0)) continue;
+    double power = 0;
+    for (int k = kLowestHarmonic; k <= kHighestHarmonic; ++k) {
+      std::complex<double> sum = 0;
+      for (size_t i = 0; i < residuals.size(); ++i)
+        sum += residuals[i] * std::polar(1.0, -k * angles[i]);
+      power += std::norm(sum) / count;
+    }
+    ratio_sum += power / (kHighestHarmonic - kLowestHarmonic + 1) / variance;
+    ++images_with_spectrum;
+  }
+  out.residual_correlation =
+      images_with_spectrum ? std::max(1.0, ratio_sum / images_with_spectrum) : 1.0;
+  out.vertical_disagreement_px = vertical_offset_px[0] - vertical_offset_px[1];
 }
 
 // Sets out.center_covariance_mm2 and out.normal_sigma_deg from Ceres's covariance of the
@@ -247,7 +308,9 @@ CircleFit3d FitCircle3d(const CircleFit3dOptions& options, const Rectification& 
     out.message = "3D circle fit gave no finite circle in front of the cameras";
     return out;
   }
-  if (!SetCovariance(fit.sum_squares / std::max(1, fit.num_points - 6), p, out)) {
+  SetResidualShape(p, fit, left_px.size(), out);
+  if (!SetCovariance(out.residual_correlation * fit.sum_squares / std::max(1, fit.num_points - 6),
+                     p, out)) {
     out.message = "3D circle fit has no covariance";
     return out;
   }

@@ -43,8 +43,20 @@ struct CircleFit3d {
   double radius_mm = 0;
   int num_inliers = 0;  // edge points kept (both images), count
   double rms_px = 0;    // of the inliers' unrobustified residuals, px
+  // How many neighbouring edge points share one error, at least 1: the inliers' residual
+  // power at the harmonics 3 to 6 of their angle around the circle (which no parameter of
+  // the circle absorbs) over their variance, the mean of both images. Independent residuals
+  // have a flat spectrum, 1; blur, glints and shading bend the edge over many points at once,
+  // and the center's error is that bending's power at the first harmonic, which the fit
+  // absorbs and its neighbours estimate.
+  double residual_correlation = 1;
+  // The left image's inliers' mean offset from the circle along the rectified vertical minus
+  // the right image's, px: two rectified images see a circle at the same rows, so no circle
+  // explains this offset; it is the part of the images' errors that differs between them.
+  double vertical_disagreement_px = 0;
   // Covariance of center_rect_mm: Ceres's (the inverse of J^T J of the robustified residuals
-  // at the solution) times the residual variance, sum of squares / (inliers - 6), mm^2.
+  // at the solution) times the residual variance, sum of squares / (inliers - 6), times
+  // residual_correlation, mm^2.
   cv::Matx33d center_covariance_mm2 = cv::Matx33d::zeros();
   // Predicted 1-sigma angle error of normal_rect in its worst direction (the same
   // covariance), degrees.

@@ -42,15 +42,23 @@ struct EdgePoints {
   std::vector<cv::Point2d> left_px, right_px;
 };
 
+// With `smoothing` > 1 each image's noise is the mean of that many neighbours' independent
+// draws around the circle (then scaled back to `sigma_px`): errors shared by neighbouring
+// edge points, as blur and shading make them.
 EdgePoints Project(const Rectification& rect, const CircleFit3d& circle, int count,
-                   double sigma_px, std::mt19937& rng) {
+                   double sigma_px, std::mt19937& rng, int smoothing = 1) {
   std::normal_distribution<double> noise(0, 1);
   EdgePoints points;
-  for (const cv::Vec3d& p : CirclePoints(circle, count)) {
-    for (auto& [image, origin] : {std::pair(&points.left_px, cv::Vec3d(0, 0, 0)),
-                                  std::pair(&points.right_px, cv::Vec3d(rect.baseline_mm, 0, 0))}) {
-      const cv::Point2d q = ProjectRectified(rect, origin, p);
-      image->push_back(sigma_px > 0 ? q + sigma_px * cv::Point2d(noise(rng), noise(rng)) : q);
+  for (auto& [image, origin] : {std::pair(&points.left_px, cv::Vec3d(0, 0, 0)),
+                                std::pair(&points.right_px, cv::Vec3d(rect.baseline_mm, 0, 0))}) {
+    std::vector<cv::Point2d> draws(count);
+    for (cv::Point2d& d : draws) d = {noise(rng), noise(rng)};
+    const std::vector<cv::Vec3d> circle_points = CirclePoints(circle, count);
+    for (int i = 0; i < count; ++i) {
+      cv::Point2d shared(0, 0);
+      for (int j = 0; j < smoothing; ++j) shared += draws[(i + j) % count];
+      image->push_back(ProjectRectified(rect, origin, circle_points[i]) +
+                       sigma_px / std::sqrt(smoothing) * shared);
     }
   }
   return points;
@@ -74,24 +82,28 @@ TEST(CircleFit3d, RecoversAKnownTiltedCircleFromExactEdgePoints) {
   EXPECT_LT(fit.rms_px, kExactTolerance);
 }
 
-TEST(CircleFit3d, PredictsTheSpreadOfItsCenterAndNormalUnderNoise) {
+// Over kTrials fits to noisy edge points (Project with `smoothing`), the predicted spread
+// of the center and the normal against the sample's; the mean residual_correlation.
+double ExpectPredictedSpread(int smoothing) {
   const Rectification rect = TestRectification();
   const CircleFit3d truth = TiltedCircle(100);
   constexpr double kNoisePx = 0.2;
   std::mt19937 rng(42);
   cv::Vec3d sum_squares_mm2(0, 0, 0), predicted_mm2(0, 0, 0);
   cv::Matx33d normal_scatter = cv::Matx33d::zeros();
-  double predicted_normal_deg2 = 0;
+  double predicted_normal_deg2 = 0, correlation = 0;
   for (int trial = 0; trial < kTrials; ++trial) {
-    const EdgePoints points = Project(rect, truth, 90, kNoisePx, rng);
+    const EdgePoints points = Project(rect, truth, 90, kNoisePx, rng, smoothing);
     const CircleFit3d fit = FitCircle3d(CircleFit3dOptions{}, rect, points.left_px,
                                         points.right_px,
                                         truth.center_rect_mm + cv::Vec3d(3, -2, 40), 90);
-    ASSERT_TRUE(fit.success) << fit.message;
+    EXPECT_TRUE(fit.success) << fit.message;
+    if (!fit.success) return 0;
     const cv::Vec3d error = fit.center_rect_mm - truth.center_rect_mm;
     const cv::Vec3d normal_error = fit.normal_rect - truth.normal_rect;
     normal_scatter += normal_error * normal_error.t();
     predicted_normal_deg2 += fit.normal_sigma_deg * fit.normal_sigma_deg;
+    correlation += fit.residual_correlation / kTrials;
     for (int i = 0; i < 3; ++i) {
       sum_squares_mm2[i] += error[i] * error[i];
       predicted_mm2[i] += fit.center_covariance_mm2(i, i);
@@ -107,6 +119,46 @@ TEST(CircleFit3d, PredictsTheSpreadOfItsCenterAndNormalUnderNoise) {
   const double sample_normal_deg = std::sqrt(eigenvalues[0]) * 180 / CV_PI;
   EXPECT_NEAR(std::sqrt(predicted_normal_deg2 / kTrials) / sample_normal_deg, 1.0,
               kSigmaTolerance);
+  return correlation;
+}
+
+TEST(CircleFit3d, PredictsTheSpreadOfItsCenterAndNormalUnderNoise) {
+  // Independent errors: residual_correlation is 1 but for the noise of its estimate, which
+  // its floor at 1 turns into a small excess.
+  const double correlation = ExpectPredictedSpread(1);
+  EXPECT_GE(correlation, 1.0);
+  EXPECT_LT(correlation, 1.3);
+}
+
+TEST(CircleFit3d, PredictsTheSpreadOfItsCenterUnderErrorsSharedByNeighbours) {
+  // Each error shared by 5 neighbours: the residuals' variance alone would predict a spread
+  // sqrt(5) too small. residual_correlation is 5 times the smoothing's power at the harmonics
+  // 3 to 6 of 90 points (0.92 to 0.69, 4.0) over the variance the fit leaves, which lacks the
+  // harmonics 0 to 2 and their larger share: about 4.5.
+  EXPECT_NEAR(ExpectPredictedSpread(5), 4.5, 0.6);
+}
+
+TEST(CircleFit3d, MeasuresTheVerticalDisagreementOfTheImages) {
+  // Exact points agree; the right image's moved down 0.3 px leaves the circle between the
+  // two, the left image's points 0.15 px above it and the right's 0.15 px below; moved
+  // sideways, it is a depth, which the circle explains.
+  const Rectification rect = TestRectification();
+  const CircleFit3d truth = TiltedCircle(30);
+  std::mt19937 rng(3);
+  const EdgePoints exact = Project(rect, truth, 90, 0, rng);
+  const auto disagreement = [&](const cv::Point2d& right_shift_px) {
+    std::vector<cv::Point2d> right = exact.right_px;
+    for (cv::Point2d& q : right) q += right_shift_px;
+    CircleFit3dOptions options;
+    options.parameter_tolerance = 1e-15;
+    const CircleFit3d fit = FitCircle3d(options, rect, exact.left_px, right,
+                                        truth.center_rect_mm + cv::Vec3d(3, -2, 40), 26);
+    EXPECT_TRUE(fit.success) << fit.message;
+    return fit.vertical_disagreement_px;
+  };
+  EXPECT_NEAR(disagreement({0, 0}), 0, kExactTolerance);
+  EXPECT_NEAR(disagreement({0, 0.3}), -0.3, 0.01);
+  EXPECT_NEAR(disagreement({0.3, 0}), 0, 0.01);
 }
 
 double AngleDeg(const cv::Vec3d& a, const cv::Vec3d& b) {

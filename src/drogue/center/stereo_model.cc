@@ -197,21 +197,13 @@ std::optional<CircleFit3d> FitHoleCircle(const StereoModelOptions& options,
   return circle;
 }
 
-// How many rays share one edge point's error: neighbouring edge points share blur and
-// smoothing, so rays closer than the correlation length are not independent measurements
-// (StereoModelOptions::edge_correlation_px), at least 1.
-double EdgeCorrelation(const StereoModelOptions& options, const Rectification& rect,
-                       const CircleFit3d& circle) {
-  const double hole_radius_px =
-      rect.focal_px * circle.radius_mm / std::max(circle.center_rect_mm[2], 1.0);
-  const double ray_spacing_px = 2 * CV_PI * hole_radius_px / options.hole.num_rays;
-  return std::max(1.0, options.edge_correlation_px / ray_spacing_px);
-}
-
 // center_px, center_in_left_mm and sigma_px of `result` from the hole's circle: its center,
-// its covariance through the raw projection (by differences) scaled by `correlation`.
-void SetCenter(const CenterInput& input, const CircleFit3d& circle, double correlation,
-               CenterResult& result) {
+// and its covariance through the raw projection (by differences) plus the error the images
+// do not share. That error, s^2 per axis and image, shows in the vertical disagreement d of
+// the two images' edges (CircleFit3d), of variance 2 s^2; the rows' average takes half of it
+// into v, while the columns' difference is the depth, so u keeps all of the left image's:
+// 0.5 (s^2 + s^2 / 2) = 3/8 d^2 more in sigma_px^2.
+void SetCenter(const CenterInput& input, const CircleFit3d& circle, CenterResult& result) {
   const cv::Matx33d left_from_rect = input.rect.R1.t();
   const cv::Vec3d center_in_left = left_from_rect * circle.center_rect_mm;
   constexpr double kStepMm = 0.01;
@@ -230,7 +222,9 @@ void SetCenter(const CenterInput& input, const CircleFit3d& circle, double corre
   const cv::Matx22d covariance_px = jacobian * circle.center_covariance_mm2 * jacobian.t();
   result.center_px = projected[0];
   result.center_in_left_mm = cv::Point3d(center_in_left);
-  result.sigma_px = std::sqrt(0.5 * correlation * (covariance_px(0, 0) + covariance_px(1, 1)));
+  const double d = circle.vertical_disagreement_px;
+  result.sigma_px =
+      std::sqrt(0.5 * (covariance_px(0, 0) + covariance_px(1, 1)) + 3.0 / 8.0 * d * d);
 }
 
 // The ellipse inscribed in a raw left box, in left ROI pixels: centered on the box's
@@ -328,8 +322,6 @@ void StereoModelOptions::Check() const {
   CheckInput(std::isfinite(min_zncc) && min_zncc > -1 && min_zncc < 1,
              "stereo-model: min_zncc must be in (-1, 1)");
   circle_fit.Check();
-  CheckInput(std::isfinite(edge_correlation_px) && edge_correlation_px > 0,
-             "stereo-model: edge_correlation_px must be positive");
   CheckInput(std::isfinite(max_rms_px) && max_rms_px > 0,
              "stereo-model: max_rms_px must be positive");
   CheckInput(std::isfinite(max_reprojection_px) && max_reprojection_px > 0,
@@ -365,13 +357,12 @@ CenterResult StereoModelCenterEstimator::Estimate(const CenterInput& input) cons
   if (!holes) return lost(why);
   const std::optional<CircleFit3d> circle = FitHoleCircle(options_, input.rect, roi, *holes, why);
   if (!circle) return lost(why);
-  const double correlation = EdgeCorrelation(options_, input.rect, *circle);
-  SetCenter(input, *circle, correlation, result);
+  SetCenter(input, *circle, result);
 
   // The axis: the normal of the outline's circle held coaxial with the hole's, or the hole's
   // normal if it is well determined (the header's rule), or none.
   std::optional<cv::Vec3d> axis_rect;
-  if (std::sqrt(correlation) * circle->normal_sigma_deg <= options_.max_hole_axis_sigma_deg &&
+  if (circle->normal_sigma_deg <= options_.max_hole_axis_sigma_deg &&
       std::max(EdgeBlurAnisotropy(options_.hole, roi.left, holes->left),
                EdgeBlurAnisotropy(options_.hole, roi.right, holes->right)) <=
           options_.max_hole_axis_blur_anisotropy)

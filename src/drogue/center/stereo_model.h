@@ -25,8 +25,8 @@
 // The axis is reported only when it is known to a few degrees: from the outline when its
 // fit succeeds with an RMS residual of at most max_outline_axis_rms_px (an outline fit with
 // a larger RMS is pulled by background edges, and its center with it); otherwise from the
-// hole circle's normal only if that normal's predicted 1-sigma error (its covariance, scaled
-// like sigma_px for correlated edge points) is at most max_hole_axis_sigma_deg (a small
+// hole circle's normal only if that normal's predicted 1-sigma error (its covariance, for
+// correlated edge points as circle_fit_3d.h estimates them) is at most max_hole_axis_sigma_deg (a small
 // hole's normal is poorly fixed by perspective, and its actual error exceeds the predicted
 // sigma) and its edges are not blurred along one direction more than others (motion blur,
 // max_hole_axis_blur_anisotropy); otherwise none.
@@ -49,10 +49,6 @@ struct StereoModelOptions {
   double min_zncc = 0.5;
   // The 3D circle fits (hole and outline).
   CircleFit3dOptions circle_fit;
-  // Length along an edge over which the edge points' errors are correlated (the image blur
-  // and the profile smoothing), px. The covariance treats residuals as independent; with
-  // rays closer than this it is scaled by length / spacing, so sigma_px is not optimistic.
-  double edge_correlation_px = 3.0;
   // Lost when the RMS residual of the hole fit's inliers exceeds this, px.
   double max_rms_px = 0.5;
   // Lost when the fitted hole circle, projected into either image, lies farther than this
@@ -81,7 +77,7 @@ struct StereoModelOptions {
 // (ProjectToLeft); center_in_left_mm that center; axis_in_left from the outline's center to
 // the hole's, or the hole's normal, or none (the rule in the header's comment), away from
 // the camera; sigma_px from the covariance of the center propagated through the
-// projection; confidence from the inlier share and the residual RMS; diagnostics the
+// projection and from the two images' vertical disagreement (circle_fit_3d.h); confidence from the inlier share and the residual RMS; diagnostics the
 // hole's left edge points (EdgeFitDiagnostics); outline_box_px the box of the outline circle's
 // image in the raw left image (the extremes of its projected points, as the simulator's
 // ProjectDrogueBoxes) when its RMS residual is at most max_outline_rms_px.

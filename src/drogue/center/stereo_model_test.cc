@@ -4,6 +4,8 @@
 
 #include <cmath>
 
+#include <opencv2/imgproc.hpp>
+
 #include "drogue/center/methods.h"
 #include "drogue/sim/renderer.h"
 #include "drogue/sim/sensor.h"
@@ -182,6 +184,23 @@ TEST(StereoModelCenter, StaysWithinTheNoiseBoundOnANoisyTiltedRender) {
   EXPECT_NEAR(r.center_px.x, f.stereo.ground_truth->center_px.x, kNoisyTolerancePx);
   EXPECT_NEAR(r.center_px.y, f.stereo.ground_truth->center_px.y, kNoisyTolerancePx);
   EXPECT_LT(*r.sigma_px, kNoisyTolerancePx);
+}
+
+TEST(StereoModelCenter, ItsSigmaCoversAnErrorOnlyOneImageHas) {
+  // The right rectified ROI moved down by 0.4 px, as a glint or a miscalibration would move
+  // one image's edges: no 3D circle explains it, the center moves by about half of it, and
+  // sigma_px takes it in: sqrt(3/8) 0.4 = 0.24 px (stereo_model.cc, SetCenter).
+  Frame f = Render(FacingPose({0, 0, 2000}), false);
+  ASSERT_TRUE(f.roi.success) << f.roi.message;
+  constexpr double kShiftPx = 0.4;
+  cv::warpAffine(f.roi.right.clone(), f.roi.right, cv::Matx23d(1, 0, 0, 0, 1, kShiftPx),
+                 f.roi.right.size(), cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+  const CenterResult r = StereoModelCenterEstimator(StereoModelOptions{}).Estimate(f.Input());
+  ASSERT_TRUE(r.success) << r.message;
+  ASSERT_TRUE(r.sigma_px);
+  const cv::Point2d error = r.center_px - f.stereo.ground_truth->center_px;
+  EXPECT_NEAR(error.y, kShiftPx / 2, 0.1);
+  EXPECT_NEAR(*r.sigma_px, std::sqrt(3.0 / 8) * kShiftPx, 0.05);
 }
 
 TEST(StereoModelCenter, ReportsLostWithoutADrogue) {
