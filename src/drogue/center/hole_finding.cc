@@ -43,6 +43,7 @@ std::vector<RayEdges> DarkToBrightEdges(const HoleFindingOptions& options, const
   edge.min_strength = options.min_edge_strength;
   edge.smoothing_px = options.edge_smoothing_px;
   edge.polarity = EdgePolarity::kDarkToBright;
+  edge.position = options.hole_edge_position;
   std::vector<RayEdges> rays;
   for (int r = 0; r < options.num_rays; ++r) {
     const double angle = 2 * CV_PI * r / options.num_rays;
@@ -276,7 +277,6 @@ bool HasEnoughInliers(const HoleFindingOptions& options, const ImageEllipse& e) 
 double EdgeBlurAnisotropy(const HoleFindingOptions& options, const cv::Mat& image,
                           const ImageEllipse& e) {
   constexpr double kHalfLengthPx = 6;  // the profile across the edge, each side
-  constexpr int kSideSamples = 2;      // the step's levels: the profile's first and last ones
   cv::Mat normal = cv::Mat::zeros(3, 3, CV_64F), rhs = cv::Mat::zeros(3, 1, CV_64F);
   for (const cv::Point2d& p : e.inliers_px) {
     const cv::Point2d d = p - e.ellipse.center_px;
@@ -286,17 +286,14 @@ double EdgeBlurAnisotropy(const HoleFindingOptions& options, const cv::Mat& imag
     const LineProfile profile =
         SampleLine(image, p - kHalfLengthPx * direction, p + kHalfLengthPx * direction, 1.0);
     const std::vector<double> gradient = GradientAlongLine(profile, options.edge_smoothing_px);
-    const double peak = *std::max_element(gradient.begin(), gradient.end());
-    const int n = static_cast<int>(profile.values.size());
-    double contrast = 0;
-    for (int i = 0; i < kSideSamples; ++i)
-      contrast += (profile.values[n - 1 - i] - profile.values[i]) / kSideSamples;
-    if (!(peak > 0) || !(contrast > 0)) continue;
-    const double width = std::min(contrast / peak, 2 * kHalfLengthPx);
+    const int peak = static_cast<int>(std::max_element(gradient.begin(), gradient.end()) -
+                                      gradient.begin());
+    const std::optional<double> width = HalfMaximumWidth(gradient, peak);
+    if (!width) continue;
     const double t = 2 * std::atan2(direction.y, direction.x);
     const double basis[3] = {1, std::cos(t), std::sin(t)};
     for (int i = 0; i < 3; ++i) {
-      rhs.at<double>(i) += basis[i] * width * width;
+      rhs.at<double>(i) += basis[i] * *width * *width;
       for (int j = 0; j < 3; ++j) normal.at<double>(i, j) += basis[i] * basis[j];
     }
   }

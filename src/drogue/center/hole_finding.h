@@ -25,6 +25,7 @@
 #include <opencv2/core.hpp>
 
 #include "drogue/center/ellipse.h"
+#include "drogue/center/subpixel_edges.h"
 
 namespace drogue {
 
@@ -64,6 +65,8 @@ struct HoleFindingOptions {
   double near_min_relative_strength = 0.15;
   // Gaussian smoothing of the ray profiles before differentiating, px.
   double edge_smoothing_px = 1.0;
+  // Where the hole's edges lie on their gradient peaks (subpixel_edges.h).
+  EdgePosition hole_edge_position = EdgePosition::kGradientPeak;
   // Ellipse fits (hole and outline) and their outlier rejection.
   EllipseFitOptions ellipse;
   // Random samples of the robust edge selection of the hole and of the outline's first
@@ -110,7 +113,9 @@ bool HasEnoughInliers(const HoleFindingOptions& options, const ImageEllipse& e);
 
 // How much the edge's blur width depends on its direction around `e` (0: the same all
 // round), ratio: on the line from e's center through each inlier, the edge's width w =
-// step contrast / peak gradient (sqrt(2 pi) sigma for a Gaussian blur), and w^2 fitted by
+// its gradient peak's width at half maximum (HalfMaximumWidth: 2.355 sigma for a Gaussian
+// blur, about the blur's length for a motion's box; glints and shading, which change the
+// step's contrast, leave it alone), and w^2 fitted by
 // a + b cos 2t + c sin 2t over the direction t; the result is sqrt(b^2 + c^2) / a. Defocus
 // and perspective blur an edge alike in every direction, motion blur only along the
 // motion, and it stretches the ellipse along it too, so the ellipse's shape is no longer

@@ -337,6 +337,8 @@ void StereoModelOptions::Check() const {
              "stereo-model: max_hole_axis_sigma_deg must be positive");
   CheckInput(std::isfinite(max_hole_axis_blur_anisotropy) && max_hole_axis_blur_anisotropy > 0,
              "stereo-model: max_hole_axis_blur_anisotropy must be positive");
+  CheckInput(std::isfinite(motion_blur_anisotropy) && motion_blur_anisotropy > 0,
+             "stereo-model: motion_blur_anisotropy must be positive");
 }
 
 StereoModelCenterEstimator::StereoModelCenterEstimator(const StereoModelOptions& options)
@@ -353,9 +355,23 @@ CenterResult StereoModelCenterEstimator::Estimate(const CenterInput& input) cons
   };
   const RoiPair& roi = input.roi;
   if (!roi.success) return lost("roi: " + roi.message);
-  const std::optional<HoleEllipses> holes = FindHoleEllipses(options_, roi, why);
+  std::optional<HoleEllipses> holes = FindHoleEllipses(options_, roi, why);
   if (!holes) return lost(why);
-  const std::optional<CircleFit3d> circle = FitHoleCircle(options_, input.rect, roi, *holes, why);
+  const double blur_anisotropy =
+      std::max(EdgeBlurAnisotropy(options_.hole, roi.left, holes->left),
+               EdgeBlurAnisotropy(options_.hole, roi.right, holes->right));
+  std::optional<CircleFit3d> circle;
+  if (blur_anisotropy > options_.motion_blur_anisotropy) {
+    // The hole's edges found again at their half-maximum middles; where that fails, as found.
+    StereoModelOptions blurred = options_;
+    blurred.hole.hole_edge_position = EdgePosition::kHalfMaximumMiddle;
+    std::string blurred_why;
+    if (const std::optional<HoleEllipses> found = FindHoleEllipses(blurred, roi, blurred_why)) {
+      circle = FitHoleCircle(blurred, input.rect, roi, *found, blurred_why);
+      if (circle) holes = found;
+    }
+  }
+  if (!circle) circle = FitHoleCircle(options_, input.rect, roi, *holes, why);
   if (!circle) return lost(why);
   SetCenter(input, *circle, result);
 
@@ -363,9 +379,7 @@ CenterResult StereoModelCenterEstimator::Estimate(const CenterInput& input) cons
   // normal if it is well determined (the header's rule), or none.
   std::optional<cv::Vec3d> axis_rect;
   if (circle->normal_sigma_deg <= options_.max_hole_axis_sigma_deg &&
-      std::max(EdgeBlurAnisotropy(options_.hole, roi.left, holes->left),
-               EdgeBlurAnisotropy(options_.hole, roi.right, holes->right)) <=
-          options_.max_hole_axis_blur_anisotropy)
+      blur_anisotropy <= options_.max_hole_axis_blur_anisotropy)
     axis_rect = circle->normal_rect;
   if (const std::optional<CircleFit3d> outline =
           FitOutlineCircle(options_, input, circle->center_rect_mm)) {

@@ -8,7 +8,8 @@
 // ROI pair (depth/roi_pair.h):
 // 1. the hole in the left ROI: dark blobs near its center are the first guesses, each refined
 //    by rays, sub-pixel edges and an ellipse; the blob with the most ellipse inliers is the
-//    hole (hole_finding.h);
+//    hole (hole_finding.h); in a motion-blurred frame (motion_blur_anisotropy) its edges are
+//    found again at their gradients' half-maximum middles (subpixel_edges.h);
 // 2. the same in the right ROI, starting from the left center shifted by the disparity of a
 //    ZNCC match of a patch around the left hole along its rows (match/row_zncc.h);
 // 3. a circle in 3D fitted to the edge points of both images (circle_fit_3d.h), started from
@@ -69,6 +70,11 @@ struct StereoModelOptions {
   // this, ratio: motion blur stretches the hole's ellipse alike in both images, which the
   // fit takes for a tilt its covariance does not see.
   double max_hole_axis_blur_anisotropy = 0.3;
+  // A hole whose edges' blur anisotropy exceeds this in either image is motion-blurred,
+  // ratio: the motion spreads its edges along it into ramps with flat gradient peaks, whose
+  // vertex the profile's slopes move by pixels, so its edges are found again at their
+  // half-maximum middles (subpixel_edges.h), and kept where that hole's circle fits.
+  double motion_blur_anisotropy = 0.4;
 
   void Check() const;
 };

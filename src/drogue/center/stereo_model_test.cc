@@ -186,6 +186,29 @@ TEST(StereoModelCenter, StaysWithinTheNoiseBoundOnANoisyTiltedRender) {
   EXPECT_LT(*r.sigma_px, kNoisyTolerancePx);
 }
 
+TEST(StereoModelCenter, RecoversTheCouplingOfAMotionBlurredRender) {
+  // 7 mm of sideways motion during the exposure (15 sub-frames), 10 px at 2 m: the hole's
+  // sides become ramps with flat gradient peaks, where the peak's vertex lies 0.3 px off;
+  // their half-maximum middles (StereoModelOptions::motion_blur_anisotropy) leave the
+  // sub-frames' sampling, about 0.15 px.
+  constexpr double kMotionBlurTolerancePx = 0.2;
+  Frame f;
+  std::vector<DroguePose> exposure;
+  for (int k = 0; k < 15; ++k) exposure.push_back(FacingPose({7.0 * ((k + 0.5) / 15 - 0.5), 0, 2000}));
+  f.stereo = RenderStereo(RenderOptions{}, f.rig, DrogueModel{}, FacingPose({0, 0, 2000}),
+                          MakeBackground(BackgroundOptions{}), {}, {}, exposure);
+  f.left = f.stereo.left;
+  f.right = f.stereo.right;
+  const cv::Rect2d& box = f.stereo.box_left_px;
+  f.box_px = cv::Rect2d(box.x - 10, box.y - 10, box.width + 20, box.height + 20);
+  f.roi = MakeRoiPair(RoiPairOptions{}, f.rig, f.rect, f.left, f.right, f.box_px);
+  ASSERT_TRUE(f.roi.success) << f.roi.message;
+  const CenterResult r = StereoModelCenterEstimator(StereoModelOptions{}).Estimate(f.Input());
+  ASSERT_TRUE(r.success) << r.message;
+  EXPECT_NEAR(r.center_px.x, f.stereo.ground_truth->center_px.x, kMotionBlurTolerancePx);
+  EXPECT_NEAR(r.center_px.y, f.stereo.ground_truth->center_px.y, kMotionBlurTolerancePx);
+}
+
 TEST(StereoModelCenter, ItsSigmaCoversAnErrorOnlyOneImageHas) {
   // The right rectified ROI moved down by 0.4 px, as a glint or a miscalibration would move
   // one image's edges: no 3D circle explains it, the center moves by about half of it, and

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include "drogue/util/error.h"
 
@@ -44,6 +45,86 @@ double Bilinear(const cv::Mat& gray, cv::Point2d p) {
 double ParabolaVertex(double a, double b, double c) {
   const double curvature = a - 2 * b + c;
   return curvature < 0 ? 0.5 * (a - c) / curvature : 0.0;
+}
+
+// Where `g` (a gradient, the edge's peak positive at `peak`) crosses `level` on each side of
+// the peak, samples; false when a crossing is not between samples of [1, size - 2] (the
+// ends are set to 0, GradientAlongLine) or a side passes a value above the peak's.
+bool LevelCrossings(const std::vector<double>& g, int peak, double level, double& left,
+                    double& right) {
+  const int last = static_cast<int>(g.size()) - 2;
+  int i = peak;
+  while (i > 1 && g[i - 1] > level) {
+    if (g[--i] > g[peak]) return false;
+  }
+  int j = peak;
+  while (j < last && g[j + 1] > level) {
+    if (g[++j] > g[peak]) return false;
+  }
+  if (i < 2 || j >= last) return false;
+  left = i - 1 + (level - g[i - 1]) / (g[i] - g[i - 1]);
+  right = j + (g[j] - level) / (g[j] - g[j + 1]);
+  return true;
+}
+
+}  // namespace
+
+std::optional<double> HalfMaximumWidth(const std::vector<double>& gradient, int peak) {
+  double left, right;
+  if (peak < 1 || peak + 1 >= static_cast<int>(gradient.size()) || !(gradient[peak] > 0) ||
+      !LevelCrossings(gradient, peak, gradient[peak] / 2, left, right))
+    return std::nullopt;
+  return right - left;
+}
+
+namespace {
+
+// Linear interpolation of `g` at `x`, samples (0 <= x <= size - 1).
+double At(const std::vector<double>& g, double x) {
+  const int i = std::min(static_cast<int>(x), static_cast<int>(g.size()) - 2);
+  return g[i] + (x - i) * (g[i + 1] - g[i]);
+}
+
+// EdgePosition::kHalfMaximumMiddle of the peak of `g` (positive there) at `peak`, samples;
+// nullopt where the width is not measured.
+std::optional<double> HalfMaximumMiddle(const std::vector<double>& g, int peak) {
+  double left, right;
+  if (!LevelCrossings(g, peak, g[peak] / 2, left, right)) return std::nullopt;
+  // The baseline's ends: 1.5 half-widths beyond the width, 3.6 sigma from a Gaussian peak's
+  // top, where it has fallen to 0.2% of it.
+  const double margin = 1.5 * (right - left) / 2;
+  const double from = left - margin, to = right + margin;
+  if (from < 1 || to > static_cast<double>(g.size()) - 2) return std::nullopt;
+  const double base_from = At(g, from), base_to = At(g, to);
+  const int first = static_cast<int>(std::ceil(from)), last = static_cast<int>(std::floor(to));
+  // The baseline's rise from `from` (0) to `to` (1) at each sample of [first, last].
+  std::vector<double> rise(last - first + 1);
+  for (int i = first; i <= last; ++i) rise[i - first] = (i - from) / (to - from);
+  std::vector<double> corrected = g;
+  double middle = peak;
+  for (int round = 0; round < 2; ++round) {
+    for (int i = first; i <= last; ++i)
+      corrected[i] = g[i] - (base_from + (base_to - base_from) * rise[i - first]);
+    const int top = static_cast<int>(
+        std::max_element(corrected.begin() + first, corrected.begin() + last + 1) -
+        corrected.begin());
+    if (top <= first || top >= last ||
+        !LevelCrossings(corrected, top, corrected[top] / 2, left, right) || left < first ||
+        right > last)
+      return std::nullopt;
+    middle = (left + right) / 2;
+    // The next round's rise: the cumulative share of the peak above this baseline, each
+    // sample counting half its own share (the midpoint of its interval).
+    double total = 0;
+    for (int i = first; i <= last; ++i) total += std::max(0.0, corrected[i]);
+    double sum = 0;
+    for (int i = first; i <= last; ++i) {
+      const double share = std::max(0.0, corrected[i]);
+      rise[i - first] = (sum + share / 2) / total;
+      sum += share;
+    }
+  }
+  return middle;
 }
 
 }  // namespace
@@ -106,6 +187,7 @@ std::vector<SubpixelEdge> FindSubpixelEdges(const SubpixelEdgeOptions& options,
                                             const LineProfile& profile) {
   options.Check();
   const std::vector<double> gradient = GradientAlongLine(profile, options.smoothing_px);
+  std::vector<double> negated;  // -gradient, for bright-to-dark edges' half-maximum middles
   std::vector<SubpixelEdge> edges;
   // Gradient ends are 0, so peaks are searched at 2 .. n-3 where both neighbours are real.
   for (size_t i = 2; i + 2 < gradient.size(); ++i) {
@@ -122,8 +204,16 @@ std::vector<SubpixelEdge> FindSubpixelEdges(const SubpixelEdgeOptions& options,
       offset = ParabolaVertex(a, b, c);
       strength = b - 0.25 * (a - c) * offset;
     }
+    std::optional<double> middle;
+    if (options.position == EdgePosition::kHalfMaximumMiddle) {
+      if (polarity == EdgePolarity::kBrightToDark && negated.empty())
+        for (double g : gradient) negated.push_back(-g);
+      middle = HalfMaximumMiddle(polarity == EdgePolarity::kBrightToDark ? negated : gradient,
+                                 static_cast<int>(i));
+    }
     SubpixelEdge edge;
-    edge.position_px = (static_cast<double>(i) + offset) * profile.step_px;
+    edge.position_px = middle ? *middle * profile.step_px
+                              : (static_cast<double>(i) + offset) * profile.step_px;
     edge.point_px = profile.PointAt(edge.position_px);
     edge.polarity = polarity;
     edge.strength = strength;

@@ -4,6 +4,7 @@
 // centers.
 #pragma once
 
+#include <optional>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -33,10 +34,29 @@ LineProfile SampleLine(const cv::Mat& gray, cv::Point2d from_px, cv::Point2d to_
 // differences inside and 0 at both ends.
 std::vector<double> GradientAlongLine(const LineProfile& profile, double smoothing_px);
 
+// The width of the positive peak of `gradient` at index `peak` at half its height, samples;
+// nullopt where it is not measured (the half height beyond the profile's ends, or past a
+// higher value).
+std::optional<double> HalfMaximumWidth(const std::vector<double>& gradient, int peak);
+
 enum class EdgePolarity {
   kAny,
   kDarkToBright,  // gray level rises along the line (positive gradient)
   kBrightToDark,  // gray level falls along the line (negative gradient)
+};
+
+// Where an edge lies on its gradient peak.
+enum class EdgePosition {
+  // The peak's vertex (section 2.3 of the paper): exact for a symmetric blur of a step, but
+  // different slopes of the profile on the two sides shift it by their difference times the
+  // blur's variance over the step; on a wide flat peak (motion blur) that is pixels.
+  kGradientPeak,
+  // The middle of the peak's half-maximum width after the two sides' slopes are removed: a
+  // baseline rising from the gradient 1.5 half-widths before the width to the gradient 1.5
+  // half-widths after it, first linearly, then as the cumulative share of the peak above
+  // the linear one (a kinked profile blurred as the step is). For any symmetric blur of a
+  // step on such a profile, exact to a few hundredths of a pixel.
+  kHalfMaximumMiddle,
 };
 
 struct SubpixelEdgeOptions {
@@ -47,6 +67,10 @@ struct SubpixelEdgeOptions {
   double smoothing_px = 1.0;
   // Which edges to keep.
   EdgePolarity polarity = EdgePolarity::kAny;
+  // Where on its peak an edge lies; kHalfMaximumMiddle falls back to the peak's vertex where
+  // the width is not measured (the half maximum beyond the profile's ends, or past a
+  // stronger peak).
+  EdgePosition position = EdgePosition::kGradientPeak;
   void Check() const;
 };
 
@@ -61,7 +85,7 @@ struct SubpixelEdge {
 // above options.min_strength, refined to sub-pixel by fitting a Gaussian through the three
 // samples around the peak (a parabola through their logarithms; exact for the Gaussian
 // derivative profile of a blurred step), or a parabola through the values themselves when
-// a neighbour is zero.
+// a neighbour is zero; with kHalfMaximumMiddle positioned as it says.
 std::vector<SubpixelEdge> FindSubpixelEdges(const SubpixelEdgeOptions& options,
                                             const LineProfile& profile);
 

@@ -1,6 +1,8 @@
 #include "drogue/center/subpixel_edges.h"
 
+#include <algorithm>
 #include <cmath>
+#include <optional>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -31,6 +33,83 @@ cv::Mat RenderStep(double edge_u, double blur_px, double low, double high, doubl
     }
   }
   return image;
+}
+
+// A profile of samples 0, 1, ..: a step of `contrast` at `edge_px` on a profile rising by
+// `slope_before` per px before it and `slope_after` after it, blurred by a Gaussian of
+// `blur_px` and then averaged over a motion of `motion_px` (a box; 0 = none).
+LineProfile KinkedStepProfile(double edge_px, double motion_px, double blur_px, double contrast,
+                              double slope_before, double slope_after, int size = 64) {
+  // The Gaussian blur of the step (contrast Phi) and of the kinked line (the blur of
+  // max(y, 0) is blur_px IntegratedPhi(y / blur_px)).
+  const auto blurred = [&](double y) {
+    const double u = y / blur_px;
+    const double ramp_after = blur_px * IntegratedPhi(u);
+    return contrast * 0.5 * std::erfc(-u / std::sqrt(2.0)) + slope_after * ramp_after +
+           slope_before * (y - ramp_after);
+  };
+  constexpr int kMotionSamples = 400;
+  LineProfile profile;
+  for (int i = 0; i < size; ++i) {
+    double value = 0;
+    for (int k = 0; k < kMotionSamples; ++k)
+      value += blurred(i - edge_px + motion_px * ((k + 0.5) / kMotionSamples - 0.5));
+    profile.values.push_back(value / kMotionSamples);
+  }
+  return profile;
+}
+
+// The single edge of `profile` with `position` (its slopes, 4 gray levels per px, are no
+// edges).
+double EdgePositionPx(const LineProfile& profile, EdgePosition position) {
+  SubpixelEdgeOptions options;
+  options.min_strength = 10;
+  options.position = position;
+  const std::vector<SubpixelEdge> edges = FindSubpixelEdges(options, profile);
+  EXPECT_EQ(edges.size(), 1u);
+  return edges.empty() ? 0 : edges[0].position_px;
+}
+
+TEST(FindSubpixelEdges, HalfMaximumMiddleLocatesAStepOnUnequalSlopes) {
+  // The gradient peak's vertex moves by the slopes' difference times the blur's variance over
+  // the contrast: ~0.2 px for a Gaussian of 2 px, pixels on the flat peak of a 10 px motion.
+  // The half-maximum middle stays within kTolPx.
+  constexpr double kTolPx = 0.05;
+  for (double edge_px : {30.0, 30.3, 30.7}) {
+    for (double slope_after : {4.0, -4.0}) {
+      const LineProfile gaussian = KinkedStepProfile(edge_px, 0, 2.0, 120, 0, slope_after);
+      EXPECT_NEAR(EdgePositionPx(gaussian, EdgePosition::kHalfMaximumMiddle), edge_px, kTolPx);
+      EXPECT_GT(std::abs(EdgePositionPx(gaussian, EdgePosition::kGradientPeak) - edge_px), 0.1);
+      const LineProfile moving = KinkedStepProfile(edge_px, 10, 1.0, 120, 0, slope_after);
+      EXPECT_NEAR(EdgePositionPx(moving, EdgePosition::kHalfMaximumMiddle), edge_px, kTolPx);
+      EXPECT_GT(std::abs(EdgePositionPx(moving, EdgePosition::kGradientPeak) - edge_px), 1.0);
+    }
+  }
+}
+
+TEST(FindSubpixelEdges, HalfMaximumMiddleFallsBackToTheVertexAtTheProfilesEnd) {
+  // The step 2 px from the profile's start: its half maximum before it is not sampled.
+  const LineProfile profile = KinkedStepProfile(2.0, 0, 1.0, 120, 0, 4);
+  EXPECT_DOUBLE_EQ(EdgePositionPx(profile, EdgePosition::kHalfMaximumMiddle),
+                   EdgePositionPx(profile, EdgePosition::kGradientPeak));
+}
+
+TEST(HalfMaximumWidth, IsAGaussiansWidthAndAMotionsLength) {
+  // Gaussian: 2.355 sigma, sigma^2 the blur's (4), the smoothing's (1) and the central
+  // difference's (1/3) variances; a 10 px motion: about 10 px. None at the profile's end.
+  const auto width = [](const LineProfile& profile) {
+    const std::vector<double> gradient = GradientAlongLine(profile, 1.0);
+    const int peak = static_cast<int>(std::max_element(gradient.begin(), gradient.end()) -
+                                      gradient.begin());
+    return HalfMaximumWidth(gradient, peak);
+  };
+  const std::optional<double> gaussian = width(KinkedStepProfile(30.2, 0, 2.0, 120, 0, 0));
+  ASSERT_TRUE(gaussian);
+  EXPECT_NEAR(*gaussian, 2 * std::sqrt(2 * std::log(2.0)) * std::sqrt(4 + 1 + 1.0 / 3), 0.15);
+  const std::optional<double> moving = width(KinkedStepProfile(30.2, 10, 1.0, 120, 0, 0));
+  ASSERT_TRUE(moving);
+  EXPECT_NEAR(*moving, 10, 0.5);
+  EXPECT_FALSE(width(KinkedStepProfile(1.0, 0, 1.0, 120, 0, 0)));
 }
 
 TEST(SampleLine, InterpolatesALinearRampExactly) {
