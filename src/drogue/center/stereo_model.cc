@@ -313,6 +313,24 @@ std::optional<CircleFit3d> FitOutlineCircle(const StereoModelOptions& options,
   return circle;
 }
 
+// `roi` with each image's gray levels stretched linearly so that its darkest pixel is 0 and
+// its brightest 255: the hole's and the outline's thresholds (HoleFindingOptions) are gray
+// levels of a well-exposed image, and an underexposed or low-gain one would keep few edges.
+// Edge positions and ZNCC do not depend on the gain.
+RoiPair StretchedToFullRange(const RoiPair& roi) {
+  RoiPair out = roi;
+  for (cv::Mat* image : {&out.left, &out.right}) {
+    double darkest, brightest;
+    cv::minMaxLoc(*image, &darkest, &brightest);
+    if (!(brightest > darkest)) continue;
+    cv::Mat stretched;
+    image->convertTo(stretched, CV_8U, 255 / (brightest - darkest),
+                     -255 * darkest / (brightest - darkest));
+    *image = stretched;
+  }
+  return out;
+}
+
 }  // namespace
 
 void StereoModelOptions::Check() const {
@@ -346,15 +364,19 @@ StereoModelCenterEstimator::StereoModelCenterEstimator(const StereoModelOptions&
   options_.Check();
 }
 
-CenterResult StereoModelCenterEstimator::Estimate(const CenterInput& input) const {
+CenterResult StereoModelCenterEstimator::Estimate(const CenterInput& given) const {
   CenterResult result;
   std::string why;
   auto lost = [&](const std::string& message) {
     result.message = "stereo-model: " + message;
     return result;
   };
+  if (!given.roi.success) return lost("roi: " + given.roi.message);
+  const RoiPair stretched = StretchedToFullRange(given.roi);
+  const CenterInput input{given.rig,        given.rect,       given.left_raw,
+                          given.right_raw,  given.box_raw_px, stretched,
+                          given.depth,      given.expected_outline_box_px};
   const RoiPair& roi = input.roi;
-  if (!roi.success) return lost("roi: " + roi.message);
   std::optional<HoleEllipses> holes = FindHoleEllipses(options_, roi, why);
   if (!holes) return lost(why);
   const double blur_anisotropy =

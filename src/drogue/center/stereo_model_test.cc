@@ -209,6 +209,22 @@ TEST(StereoModelCenter, RecoversTheCouplingOfAMotionBlurredRender) {
   EXPECT_NEAR(r.center_px.y, f.stereo.ground_truth->center_px.y, kMotionBlurTolerancePx);
 }
 
+TEST(StereoModelCenter, RecoversTheCouplingOfAnUnderexposedPair) {
+  // Both ROIs at a tenth of their gray levels (the hole's step ~20 levels, under the blob
+  // and edge thresholds of a well-exposed image), the right one also lifted by 30: stretched
+  // to the full range, the hole is found as at full exposure, to the 8-bit rounding of the
+  // dimmed images (~0.05 px of the edges).
+  constexpr double kUnderexposedTolerancePx = 0.1;
+  Frame f = Render(FacingPose({0, 0, 2000}), false);
+  ASSERT_TRUE(f.roi.success) << f.roi.message;
+  f.roi.left.convertTo(f.roi.left, CV_8U, 0.1);
+  f.roi.right.convertTo(f.roi.right, CV_8U, 0.1, 30);
+  const CenterResult r = StereoModelCenterEstimator(StereoModelOptions{}).Estimate(f.Input());
+  ASSERT_TRUE(r.success) << r.message;
+  EXPECT_NEAR(r.center_px.x, f.stereo.ground_truth->center_px.x, kUnderexposedTolerancePx);
+  EXPECT_NEAR(r.center_px.y, f.stereo.ground_truth->center_px.y, kUnderexposedTolerancePx);
+}
+
 TEST(StereoModelCenter, ItsSigmaCoversAnErrorOnlyOneImageHas) {
   // The right rectified ROI moved down by 0.4 px, as a glint or a miscalibration would move
   // one image's edges: no 3D circle explains it, the center moves by about half of it, and
