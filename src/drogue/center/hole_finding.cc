@@ -327,7 +327,7 @@ ImageEllipse FitHoleEllipseAtBestBlob(const HoleFindingOptions& options, const c
                                       const std::vector<DarkBlob>& blobs, double max_radius_px) {
   HoleFindingOptions one_round = options;
   one_round.hole_iterations = 1;
-  one_round.ransac_iterations = 0;  // the score needs no robust start, and most blobs fail
+  if (!options.robust_blob_scores) one_round.ransac_iterations = 0;
   ImageEllipse best;
   int best_score = 0;
   for (const DarkBlob& blob : blobs) {

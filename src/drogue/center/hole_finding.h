@@ -65,6 +65,10 @@ struct HoleFindingOptions {
   double near_min_relative_strength = 0.15;
   // Gaussian smoothing of the ray profiles before differentiating, px.
   double edge_smoothing_px = 1.0;
+  // Whether FitHoleEllipseAtBestBlob scores the blobs with the robust edge selection
+  // (ransac_iterations) instead of their first edges: a lit part of the bore puts the hole's
+  // first edges on two curves, while a robust selection also fits an irregular dark spot.
+  bool robust_blob_scores = false;
   // Where the hole's edges lie on their gradient peaks (subpixel_edges.h).
   EdgePosition hole_edge_position = EdgePosition::kGradientPeak;
   // Ellipse fits (hole and outline) and their outlier rejection.
@@ -127,9 +131,10 @@ double EdgeBlurAnisotropy(const HoleFindingOptions& options, const cv::Mat& imag
 ImageEllipse FitHoleEllipse(const HoleFindingOptions& options, const cv::Mat& image,
                             cv::Point2d guess_px, double max_radius_px);
 
-// The hole among `blobs`: the blob whose ellipse after one round (without the robust start)
-// has the most edge points within blob_fit_distance_px (in the blobs' order, stopping at one
-// with 90% of the rays), then its remaining rounds.
+// The hole among `blobs`: the blob whose ellipse after one round (from its first edges, or
+// with the robust edge selection if robust_blob_scores) has the most edge points within
+// blob_fit_distance_px (in the blobs' order, stopping at one with 90% of the rays), then its
+// remaining rounds.
 ImageEllipse FitHoleEllipseAtBestBlob(const HoleFindingOptions& options, const cv::Mat& image,
                                       const std::vector<DarkBlob>& blobs, double max_radius_px);
 

@@ -68,6 +68,28 @@ TEST(HoleFinding, RimOfAPartlyLitBore) {
   EXPECT_GT(cv::norm(pulled.ellipse.center_px - kHoleCenterPx), 0.5);
 }
 
+TEST(HoleFinding, TheLitHoleBeforeADarkBar) {
+  // LitBore and a small dark bar (24 x 10 px, 20) on the coupling below it, as a gap between
+  // ribs. Scored by their first edges (robust_blob_scores off), more of the lit hole's lie on
+  // one ellipse than of the bar's, whose corners leave it; a robust selection fits the bar
+  // as well, which is why stereo-model takes it only when the first hole fails.
+  const auto gray = [](double u, double v) {
+    return std::abs(u - kHoleCenterPx.x) <= 12 && std::abs(v - kHoleCenterPx.y - 50) <= 5
+               ? 20.0
+               : LitBore(u, v);
+  };
+  const cv::Mat image = Render(cv::Size(200, 190), gray);
+  const HoleFindingOptions options;
+  const std::vector<DarkBlob> blobs = FindDarkBlobs(options, image);
+  ASSERT_GE(blobs.size(), 2u);
+  const ImageEllipse hole =
+      FitHoleEllipseAtBestBlob(options, image, blobs, HoleMaxRadiusPx(options, image.size()));
+  ASSERT_TRUE(hole.success) << hole.message;
+  EXPECT_NEAR(hole.ellipse.center_px.x, kHoleCenterPx.x, 0.1);
+  EXPECT_NEAR(hole.ellipse.center_px.y, kHoleCenterPx.y, 0.1);
+  EXPECT_NEAR(hole.ellipse.semi_axis1_px, kHoleRadiusPx, 0.2);
+}
+
 // A bright canopy (200) with two dark panels (10), quadrilaterals larger and darker around
 // than the hole, and the hole (30) at the center of a coupling ring (230).
 double Canopy(double u, double v) {

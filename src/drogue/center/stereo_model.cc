@@ -197,6 +197,39 @@ std::optional<CircleFit3d> FitHoleCircle(const StereoModelOptions& options,
   return circle;
 }
 
+// The hole (steps 1 to 3): its ellipses, its 3D circle, and its edges' blur anisotropy
+// (EdgeBlurAnisotropy, the larger of both images').
+struct Hole {
+  HoleEllipses ellipses;
+  CircleFit3d circle;
+  double blur_anisotropy = 0;
+};
+
+// The hole; in a motion-blurred frame (motion_blur_anisotropy) with its edges found again at
+// their half-maximum middles, where that hole's circle fits. nullopt with `why` when a step
+// fails.
+std::optional<Hole> FindHole(const StereoModelOptions& options, const Rectification& rect,
+                             const RoiPair& roi, std::string& why) {
+  const std::optional<HoleEllipses> ellipses = FindHoleEllipses(options, roi, why);
+  if (!ellipses) return std::nullopt;
+  const double blur_anisotropy =
+      std::max(EdgeBlurAnisotropy(options.hole, roi.left, ellipses->left),
+               EdgeBlurAnisotropy(options.hole, roi.right, ellipses->right));
+  if (blur_anisotropy > options.motion_blur_anisotropy) {
+    StereoModelOptions blurred = options;
+    blurred.hole.hole_edge_position = EdgePosition::kHalfMaximumMiddle;
+    std::string blurred_why;
+    if (const std::optional<HoleEllipses> found = FindHoleEllipses(blurred, roi, blurred_why)) {
+      if (const std::optional<CircleFit3d> circle =
+              FitHoleCircle(blurred, rect, roi, *found, blurred_why))
+        return Hole{*found, *circle, blur_anisotropy};
+    }
+  }
+  const std::optional<CircleFit3d> circle = FitHoleCircle(options, rect, roi, *ellipses, why);
+  if (!circle) return std::nullopt;
+  return Hole{*ellipses, *circle, blur_anisotropy};
+}
+
 // center_px, center_in_left_mm and sigma_px of `result` from the hole's circle: its center,
 // and its covariance through the raw projection (by differences) plus the error the images
 // do not share. That error, s^2 per axis and image, shows in the vertical disagreement d of
@@ -377,34 +410,26 @@ CenterResult StereoModelCenterEstimator::Estimate(const CenterInput& given) cons
                           given.right_raw,  given.box_raw_px, stretched,
                           given.depth,      given.expected_outline_box_px};
   const RoiPair& roi = input.roi;
-  std::optional<HoleEllipses> holes = FindHoleEllipses(options_, roi, why);
-  if (!holes) return lost(why);
-  const double blur_anisotropy =
-      std::max(EdgeBlurAnisotropy(options_.hole, roi.left, holes->left),
-               EdgeBlurAnisotropy(options_.hole, roi.right, holes->right));
-  std::optional<CircleFit3d> circle;
-  if (blur_anisotropy > options_.motion_blur_anisotropy) {
-    // The hole's edges found again at their half-maximum middles; where that fails, as found.
-    StereoModelOptions blurred = options_;
-    blurred.hole.hole_edge_position = EdgePosition::kHalfMaximumMiddle;
-    std::string blurred_why;
-    if (const std::optional<HoleEllipses> found = FindHoleEllipses(blurred, roi, blurred_why)) {
-      circle = FitHoleCircle(blurred, input.rect, roi, *found, blurred_why);
-      if (circle) holes = found;
-    }
+  std::optional<Hole> hole = FindHole(options_, input.rect, roi, why);
+  if (!hole) {
+    // A lit part of the bore can leave the hole's first edges fewer points on one ellipse
+    // than a dark spot's: the blobs ranked again with the robust edge selection.
+    StereoModelOptions robust = options_;
+    robust.hole.robust_blob_scores = true;
+    hole = FindHole(robust, input.rect, roi, why);
   }
-  if (!circle) circle = FitHoleCircle(options_, input.rect, roi, *holes, why);
-  if (!circle) return lost(why);
-  SetCenter(input, *circle, result);
+  if (!hole) return lost(why);
+  const CircleFit3d& circle = hole->circle;
+  SetCenter(input, circle, result);
 
   // The axis: the normal of the outline's circle held coaxial with the hole's, or the hole's
   // normal if it is well determined (the header's rule), or none.
   std::optional<cv::Vec3d> axis_rect;
-  if (circle->normal_sigma_deg <= options_.max_hole_axis_sigma_deg &&
-      blur_anisotropy <= options_.max_hole_axis_blur_anisotropy)
-    axis_rect = circle->normal_rect;
+  if (circle.normal_sigma_deg <= options_.max_hole_axis_sigma_deg &&
+      hole->blur_anisotropy <= options_.max_hole_axis_blur_anisotropy)
+    axis_rect = circle.normal_rect;
   if (const std::optional<CircleFit3d> outline =
-          FitOutlineCircle(options_, input, circle->center_rect_mm)) {
+          FitOutlineCircle(options_, input, circle.center_rect_mm)) {
     if (outline->rms_px <= options_.max_outline_rms_px)
       result.outline_box_px = RawLeftBoxOfCircle(input.rig, input.rect, *outline);
     if (outline->rms_px <= options_.max_outline_axis_rms_px) axis_rect = outline->normal_rect;
@@ -416,12 +441,12 @@ CenterResult StereoModelCenterEstimator::Estimate(const CenterInput& given) cons
 
   result.diagnostics = EdgeFitDiagnostics{RectifiedToRaw(
       input.rig, input.rect, Camera::kLeft,
-      Shifted(holes->left.inliers_px, roi.left_roi_rect_px.tl()))};
-  const double inlier_share =
-      static_cast<double>(std::min(holes->left.inliers_px.size(), holes->right.inliers_px.size())) /
-      options_.hole.num_rays;
+      Shifted(hole->ellipses.left.inliers_px, roi.left_roi_rect_px.tl()))};
+  const double inlier_share = static_cast<double>(std::min(hole->ellipses.left.inliers_px.size(),
+                                                           hole->ellipses.right.inliers_px.size())) /
+                              options_.hole.num_rays;
   result.confidence =
-      std::clamp(inlier_share * (1 - circle->rms_px / options_.max_rms_px), 0.0, 1.0);
+      std::clamp(inlier_share * (1 - circle.rms_px / options_.max_rms_px), 0.0, 1.0);
   result.success = true;
   result.message = "ok";
   return result;

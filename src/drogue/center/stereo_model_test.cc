@@ -8,6 +8,8 @@
 
 #include "drogue/center/methods.h"
 #include "drogue/sim/renderer.h"
+#include "drogue/sim/scenario.h"
+#include "drogue/sim/scenario_library.h"
 #include "drogue/sim/sensor.h"
 #include "drogue/util/error.h"
 
@@ -223,6 +225,29 @@ TEST(StereoModelCenter, RecoversTheCouplingOfAnUnderexposedPair) {
   ASSERT_TRUE(r.success) << r.message;
   EXPECT_NEAR(r.center_px.x, f.stereo.ground_truth->center_px.x, kUnderexposedTolerancePx);
   EXPECT_NEAR(r.center_px.y, f.stereo.ground_truth->center_px.y, kUnderexposedTolerancePx);
+}
+
+TEST(StereoModelCenter, RecoversTheCouplingOfALitBoreBesideADarkSpot) {
+  // Frame 8 of the `realistic` scenario (seed 1): the sun lights the lower part of the bore,
+  // and by their first edges a small dark spot on the canopy scores above the hole, fails
+  // the 3D fit, and the blobs are ranked again with the robust edge selection. The frame's
+  // defocus and noise leave a few tenths of a pixel.
+  constexpr double kRealisticTolerancePx = 0.3;
+  Frame f;
+  const Scenario scenario = MakeNamedScenario("realistic", 1);
+  f.rig = scenario.rig;
+  f.rect = ComputeRectification(f.rig);
+  f.stereo = RenderScenarioFrame(scenario, 8);
+  f.left = f.stereo.left;
+  f.right = f.stereo.right;
+  // The detector's box of this frame (drogue track), with the pipeline's 10 px compensation.
+  f.box_px = cv::Rect2d(688.56 - 10, 548.47 - 10, 259.51 + 20, 259.34 + 20);
+  f.roi = MakeRoiPair(RoiPairOptions{}, f.rig, f.rect, f.left, f.right, f.box_px);
+  ASSERT_TRUE(f.roi.success) << f.roi.message;
+  const CenterResult r = StereoModelCenterEstimator(StereoModelOptions{}).Estimate(f.Input());
+  ASSERT_TRUE(r.success) << r.message;
+  EXPECT_NEAR(r.center_px.x, f.stereo.ground_truth->center_px.x, kRealisticTolerancePx);
+  EXPECT_NEAR(r.center_px.y, f.stereo.ground_truth->center_px.y, kRealisticTolerancePx);
 }
 
 TEST(StereoModelCenter, ItsSigmaCoversAnErrorOnlyOneImageHas) {
