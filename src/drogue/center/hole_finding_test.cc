@@ -68,6 +68,20 @@ TEST(HoleFinding, RimOfAPartlyLitBore) {
   EXPECT_GT(cv::norm(pulled.ellipse.center_px - kHoleCenterPx), 0.5);
 }
 
+// FitHoleEllipseAtBestBlob among the image's dark blobs (at least `min_blobs`) gives the
+// hole to 0.1 px, its radius to 0.2 px.
+void ExpectTheHoleAmongItsBlobs(const cv::Mat& image, size_t min_blobs) {
+  const HoleFindingOptions options;
+  const std::vector<DarkBlob> blobs = FindDarkBlobs(options, image);
+  ASSERT_GE(blobs.size(), min_blobs);
+  const ImageEllipse hole =
+      FitHoleEllipseAtBestBlob(options, image, blobs, HoleMaxRadiusPx(options, image.size()));
+  ASSERT_TRUE(hole.success) << hole.message;
+  EXPECT_NEAR(hole.ellipse.center_px.x, kHoleCenterPx.x, 0.1);
+  EXPECT_NEAR(hole.ellipse.center_px.y, kHoleCenterPx.y, 0.1);
+  EXPECT_NEAR(hole.ellipse.semi_axis1_px, kHoleRadiusPx, 0.2);
+}
+
 TEST(HoleFinding, TheLitHoleBeforeADarkBar) {
   // LitBore and a small dark bar (24 x 10 px, 20) on the coupling below it, as a gap between
   // ribs. Scored by their first edges (robust_blob_scores off), more of the lit hole's lie on
@@ -78,16 +92,7 @@ TEST(HoleFinding, TheLitHoleBeforeADarkBar) {
                ? 20.0
                : LitBore(u, v);
   };
-  const cv::Mat image = Render(cv::Size(200, 190), gray);
-  const HoleFindingOptions options;
-  const std::vector<DarkBlob> blobs = FindDarkBlobs(options, image);
-  ASSERT_GE(blobs.size(), 2u);
-  const ImageEllipse hole =
-      FitHoleEllipseAtBestBlob(options, image, blobs, HoleMaxRadiusPx(options, image.size()));
-  ASSERT_TRUE(hole.success) << hole.message;
-  EXPECT_NEAR(hole.ellipse.center_px.x, kHoleCenterPx.x, 0.1);
-  EXPECT_NEAR(hole.ellipse.center_px.y, kHoleCenterPx.y, 0.1);
-  EXPECT_NEAR(hole.ellipse.semi_axis1_px, kHoleRadiusPx, 0.2);
+  ExpectTheHoleAmongItsBlobs(Render(cv::Size(200, 190), gray), 2);
 }
 
 // A bright canopy (200) with two dark panels (10), quadrilaterals larger and darker around
@@ -103,16 +108,7 @@ double Canopy(double u, double v) {
 }
 
 TEST(HoleFinding, TheHoleAmongDarkPanels) {
-  const cv::Mat image = Render(cv::Size(200, 190), Canopy);
-  const HoleFindingOptions options;
-  const std::vector<DarkBlob> blobs = FindDarkBlobs(options, image);
-  ASSERT_GE(blobs.size(), 1u);
-  const ImageEllipse hole =
-      FitHoleEllipseAtBestBlob(options, image, blobs, HoleMaxRadiusPx(options, image.size()));
-  ASSERT_TRUE(hole.success) << hole.message;
-  EXPECT_NEAR(hole.ellipse.center_px.x, kHoleCenterPx.x, 0.1);
-  EXPECT_NEAR(hole.ellipse.center_px.y, kHoleCenterPx.y, 0.1);
-  EXPECT_NEAR(hole.ellipse.semi_axis1_px, kHoleRadiusPx, 0.2);
+  ExpectTheHoleAmongItsBlobs(Render(cv::Size(200, 190), Canopy), 1);
 }
 
 // A dark hole in a bright coupling, sharp and then blurred along u by 10 px (a box, as motion

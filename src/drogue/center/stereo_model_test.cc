@@ -68,6 +68,23 @@ Frame Render(const std::optional<DroguePose>& pose, bool noisy,
   return f;
 }
 
+// `f`'s images are its noise-free render's, its ROI pair that of `box_px` (raw left px).
+void BuildRoi(Frame& f, const cv::Rect2d& box_px) {
+  f.left = f.stereo.left;
+  f.right = f.stereo.right;
+  f.box_px = box_px;
+  f.roi = MakeRoiPair(RoiPairOptions{}, f.rig, f.rect, f.left, f.right, f.box_px);
+}
+
+// stereo-model on `f` finds the coupling's center within `tolerance_px` of the truth.
+void ExpectCenterWithin(const Frame& f, double tolerance_px) {
+  ASSERT_TRUE(f.roi.success) << f.roi.message;
+  const CenterResult r = StereoModelCenterEstimator(StereoModelOptions{}).Estimate(f.Input());
+  ASSERT_TRUE(r.success) << r.message;
+  EXPECT_NEAR(r.center_px.x, f.stereo.ground_truth->center_px.x, tolerance_px);
+  EXPECT_NEAR(r.center_px.y, f.stereo.ground_truth->center_px.y, tolerance_px);
+}
+
 double AngleDeg(const cv::Vec3d& a, const cv::Vec3d& b) {
   return std::acos(std::clamp(a.dot(b) / (cv::norm(a) * cv::norm(b)), -1.0, 1.0)) * 180 / CV_PI;
 }
@@ -199,16 +216,9 @@ TEST(StereoModelCenter, RecoversTheCouplingOfAMotionBlurredRender) {
   for (int k = 0; k < 15; ++k) exposure.push_back(FacingPose({7.0 * ((k + 0.5) / 15 - 0.5), 0, 2000}));
   f.stereo = RenderStereo(RenderOptions{}, f.rig, DrogueModel{}, FacingPose({0, 0, 2000}),
                           MakeBackground(BackgroundOptions{}), {}, {}, exposure);
-  f.left = f.stereo.left;
-  f.right = f.stereo.right;
   const cv::Rect2d& box = f.stereo.box_left_px;
-  f.box_px = cv::Rect2d(box.x - 10, box.y - 10, box.width + 20, box.height + 20);
-  f.roi = MakeRoiPair(RoiPairOptions{}, f.rig, f.rect, f.left, f.right, f.box_px);
-  ASSERT_TRUE(f.roi.success) << f.roi.message;
-  const CenterResult r = StereoModelCenterEstimator(StereoModelOptions{}).Estimate(f.Input());
-  ASSERT_TRUE(r.success) << r.message;
-  EXPECT_NEAR(r.center_px.x, f.stereo.ground_truth->center_px.x, kMotionBlurTolerancePx);
-  EXPECT_NEAR(r.center_px.y, f.stereo.ground_truth->center_px.y, kMotionBlurTolerancePx);
+  BuildRoi(f, cv::Rect2d(box.x - 10, box.y - 10, box.width + 20, box.height + 20));
+  ExpectCenterWithin(f, kMotionBlurTolerancePx);
 }
 
 TEST(StereoModelCenter, RecoversTheCouplingOfAnUnderexposedPair) {
@@ -221,10 +231,7 @@ TEST(StereoModelCenter, RecoversTheCouplingOfAnUnderexposedPair) {
   ASSERT_TRUE(f.roi.success) << f.roi.message;
   f.roi.left.convertTo(f.roi.left, CV_8U, 0.1);
   f.roi.right.convertTo(f.roi.right, CV_8U, 0.1, 30);
-  const CenterResult r = StereoModelCenterEstimator(StereoModelOptions{}).Estimate(f.Input());
-  ASSERT_TRUE(r.success) << r.message;
-  EXPECT_NEAR(r.center_px.x, f.stereo.ground_truth->center_px.x, kUnderexposedTolerancePx);
-  EXPECT_NEAR(r.center_px.y, f.stereo.ground_truth->center_px.y, kUnderexposedTolerancePx);
+  ExpectCenterWithin(f, kUnderexposedTolerancePx);
 }
 
 TEST(StereoModelCenter, RecoversTheCouplingOfALitBoreBesideADarkSpot) {
@@ -238,16 +245,9 @@ TEST(StereoModelCenter, RecoversTheCouplingOfALitBoreBesideADarkSpot) {
   f.rig = scenario.rig;
   f.rect = ComputeRectification(f.rig);
   f.stereo = RenderScenarioFrame(scenario, 8);
-  f.left = f.stereo.left;
-  f.right = f.stereo.right;
   // The detector's box of this frame (drogue track), with the pipeline's 10 px compensation.
-  f.box_px = cv::Rect2d(688.56 - 10, 548.47 - 10, 259.51 + 20, 259.34 + 20);
-  f.roi = MakeRoiPair(RoiPairOptions{}, f.rig, f.rect, f.left, f.right, f.box_px);
-  ASSERT_TRUE(f.roi.success) << f.roi.message;
-  const CenterResult r = StereoModelCenterEstimator(StereoModelOptions{}).Estimate(f.Input());
-  ASSERT_TRUE(r.success) << r.message;
-  EXPECT_NEAR(r.center_px.x, f.stereo.ground_truth->center_px.x, kRealisticTolerancePx);
-  EXPECT_NEAR(r.center_px.y, f.stereo.ground_truth->center_px.y, kRealisticTolerancePx);
+  BuildRoi(f, cv::Rect2d(688.56 - 10, 548.47 - 10, 259.51 + 20, 259.34 + 20));
+  ExpectCenterWithin(f, kRealisticTolerancePx);
 }
 
 TEST(StereoModelCenter, ItsSigmaCoversAnErrorOnlyOneImageHas) {
