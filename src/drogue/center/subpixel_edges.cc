@@ -67,18 +67,6 @@ bool LevelCrossings(const std::vector<double>& g, int peak, double level, double
   return true;
 }
 
-}  // namespace
-
-std::optional<double> HalfMaximumWidth(const std::vector<double>& gradient, int peak) {
-  double left, right;
-  if (peak < 1 || peak + 1 >= static_cast<int>(gradient.size()) || !(gradient[peak] > 0) ||
-      !LevelCrossings(gradient, peak, gradient[peak] / 2, left, right))
-    return std::nullopt;
-  return right - left;
-}
-
-namespace {
-
 // Linear interpolation of `g` at `x`, samples (0 <= x <= size - 1).
 double At(const std::vector<double>& g, double x) {
   const int i = std::min(static_cast<int>(x), static_cast<int>(g.size()) - 2);
@@ -90,8 +78,8 @@ double At(const std::vector<double>& g, double x) {
 std::optional<double> HalfMaximumMiddle(const std::vector<double>& g, int peak) {
   double left, right;
   if (!LevelCrossings(g, peak, g[peak] / 2, left, right)) return std::nullopt;
-  // The baseline's ends: 1.5 half-widths beyond the width, 3.6 sigma from a Gaussian peak's
-  // top, where it has fallen to 0.2% of it.
+  // The baseline's ends: 1.5 half-widths beyond the width, 2.9 sigma from a Gaussian peak's
+  // top, where it has fallen to about 1% of it.
   const double margin = 1.5 * (right - left) / 2;
   const double from = left - margin, to = right + margin;
   if (from < 1 || to > static_cast<double>(g.size()) - 2) return std::nullopt;
@@ -128,6 +116,14 @@ std::optional<double> HalfMaximumMiddle(const std::vector<double>& g, int peak) 
 }
 
 }  // namespace
+
+std::optional<double> HalfMaximumWidth(const std::vector<double>& gradient, int peak) {
+  double left, right;
+  if (peak < 1 || peak + 1 >= static_cast<int>(gradient.size()) || !(gradient[peak] > 0) ||
+      !LevelCrossings(gradient, peak, gradient[peak] / 2, left, right))
+    return std::nullopt;
+  return right - left;
+}
 
 LineProfile SampleLine(const cv::Mat& gray, cv::Point2d from_px, cv::Point2d to_px,
                        double step_px) {
