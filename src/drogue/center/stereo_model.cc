@@ -134,13 +134,12 @@ struct HoleEllipses {
   ImageEllipse left, right;
 };
 
+// Steps 1 and 2: the hole's ellipses, the left one at the best of `blobs` (the left ROI's
+// dark blobs); nullopt with `why` when a step fails.
 std::optional<HoleEllipses> FindHoleEllipses(const StereoModelOptions& options,
-                                             const RoiPair& roi, std::string& why) {
-  const std::vector<DarkBlob> blobs = FindDarkBlobs(options.hole, roi.left);
-  if (blobs.empty()) {
-    why = "no dark blob near the ROI center";
-    return std::nullopt;
-  }
+                                             const RoiPair& roi,
+                                             const std::vector<DarkBlob>& blobs,
+                                             std::string& why) {
   const double max_radius_px = HoleMaxRadiusPx(options.hole, roi.left.size());
   HoleEllipses holes;
   holes.left = FitHoleEllipseAtBestBlob(options.hole, roi.left, blobs, max_radius_px);
@@ -205,12 +204,13 @@ struct Hole {
   double blur_anisotropy = 0;
 };
 
-// The hole; in a motion-blurred frame (motion_blur_anisotropy) with its edges found again at
-// their half-maximum middles, where that hole's circle fits. nullopt with `why` when a step
-// fails.
+// The hole among the left ROI's dark `blobs`; in a motion-blurred frame
+// (motion_blur_anisotropy) with its edges found again at their half-maximum middles, where
+// that hole's circle fits. nullopt with `why` when a step fails.
 std::optional<Hole> FindHole(const StereoModelOptions& options, const Rectification& rect,
-                             const RoiPair& roi, std::string& why) {
-  const std::optional<HoleEllipses> ellipses = FindHoleEllipses(options, roi, why);
+                             const RoiPair& roi, const std::vector<DarkBlob>& blobs,
+                             std::string& why) {
+  const std::optional<HoleEllipses> ellipses = FindHoleEllipses(options, roi, blobs, why);
   if (!ellipses) return std::nullopt;
   const double blur_anisotropy =
       std::max(EdgeBlurAnisotropy(options.hole, roi.left, ellipses->left),
@@ -219,7 +219,8 @@ std::optional<Hole> FindHole(const StereoModelOptions& options, const Rectificat
     StereoModelOptions blurred = options;
     blurred.hole.hole_edge_position = EdgePosition::kHalfMaximumMiddle;
     std::string blurred_why;
-    if (const std::optional<HoleEllipses> found = FindHoleEllipses(blurred, roi, blurred_why)) {
+    if (const std::optional<HoleEllipses> found =
+            FindHoleEllipses(blurred, roi, blobs, blurred_why)) {
       if (const std::optional<CircleFit3d> circle =
               FitHoleCircle(blurred, rect, roi, *found, blurred_why))
         return Hole{*found, *circle, blur_anisotropy};
@@ -410,13 +411,15 @@ CenterResult StereoModelCenterEstimator::Estimate(const CenterInput& given) cons
                           given.right_raw,  given.box_raw_px, stretched,
                           given.depth,      given.expected_outline_box_px};
   const RoiPair& roi = input.roi;
-  std::optional<Hole> hole = FindHole(options_, input.rect, roi, why);
+  const std::vector<DarkBlob> blobs = FindDarkBlobs(options_.hole, roi.left);
+  if (blobs.empty()) return lost("no dark blob near the ROI center");
+  std::optional<Hole> hole = FindHole(options_, input.rect, roi, blobs, why);
   if (!hole) {
     // A lit part of the bore can leave the hole's first edges fewer points on one ellipse
     // than a dark spot's: the blobs ranked again with the robust edge selection.
     StereoModelOptions robust = options_;
     robust.hole.robust_blob_scores = true;
-    hole = FindHole(robust, input.rect, roi, why);
+    hole = FindHole(robust, input.rect, roi, blobs, why);
   }
   if (!hole) return lost(why);
   const CircleFit3d& circle = hole->circle;
