@@ -53,8 +53,10 @@ struct StereoModelOptions {
   // Lost when the RMS residual of the hole fit's inliers exceeds this, px.
   double max_rms_px = 0.5;
   // Lost when the fitted hole circle, projected into either image, lies farther than this
-  // from that image's ellipse (at its worst point), px.
-  double max_reprojection_px = 1.0;
+  // from that image's ellipse (at its worst point), px: two different edges (a blob's, the
+  // bore's far end) are several pixels apart, while a lit part of the bore or a glint seen
+  // differently by the two cameras moves one image's edge of the same rim by about a pixel.
+  double max_reprojection_px = 1.5;
   // Plausible hole radius, mm.
   double min_hole_radius_mm = 2;
   double max_hole_radius_mm = 150;

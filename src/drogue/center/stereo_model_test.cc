@@ -6,6 +6,7 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "drogue/center/circle_fit_3d.h"
 #include "drogue/center/methods.h"
 #include "drogue/sim/renderer.h"
 #include "drogue/sim/scenario.h"
@@ -265,6 +266,39 @@ TEST(StereoModelCenter, ItsSigmaCoversAnErrorOnlyOneImageHas) {
   const cv::Point2d error = r.center_px - f.stereo.ground_truth->center_px;
   EXPECT_NEAR(error.y, kShiftPx / 2, 0.1);
   EXPECT_NEAR(*r.sigma_px, std::sqrt(3.0 / 8) * kShiftPx, 0.05);
+}
+
+TEST(StereoModelCenter, AcceptsALitBoreTheTwoCamerasSeeDifferently) {
+  // Frame 39 of the `realistic` scenario (seed 1): the sun lights the whole bore mid-gray,
+  // differently in each camera, and the hole's circle lies 1.1-1.3 px from the right
+  // image's ellipse; the center is still within the frame's defocus and noise.
+  constexpr double kRealisticTolerancePx = 0.3;
+  Frame f;
+  const Scenario scenario = MakeNamedScenario("realistic", 1);
+  f.rig = scenario.rig;
+  f.rect = ComputeRectification(f.rig);
+  f.stereo = RenderScenarioFrame(scenario, 39);
+  // The detector's box of this frame (drogue track), with the pipeline's 10 px compensation.
+  BuildRoi(f, cv::Rect2d(908.10 - 10, 608.30 - 10, 259.51 + 20, 259.34 + 20));
+  ExpectCenterWithin(f, kRealisticTolerancePx);
+}
+
+TEST(StereoModelCenter, ReportsLostWhenTheImagesSeeDifferentEdges) {
+  // The right rectified ROI stretched vertically by 20% about the hole's center there: its
+  // hole's top and bottom lie 4 px beyond the left one's rows, as if the right camera saw
+  // another edge there; no circle explains both images.
+  Frame f = Render(FacingPose({0, 0, 2000}), false);
+  ASSERT_TRUE(f.roi.success) << f.roi.message;
+  constexpr double kScale = 1.2;
+  const cv::Vec3d center_rect_mm =
+      f.rect.R1 * cv::Vec3d(f.stereo.ground_truth->center_in_left_mm);
+  const double c_y = ProjectRectified(f.rect, {f.rect.baseline_mm, 0, 0}, center_rect_mm).y -
+                     f.roi.right_roi_rect_px.y;
+  cv::warpAffine(f.roi.right.clone(), f.roi.right,
+                 cv::Matx23d(1, 0, 0, 0, kScale, (1 - kScale) * c_y),
+                 f.roi.right.size(), cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+  const CenterResult r = StereoModelCenterEstimator(StereoModelOptions{}).Estimate(f.Input());
+  EXPECT_FALSE(r.success);
 }
 
 TEST(StereoModelCenter, ReportsLostWithoutADrogue) {
