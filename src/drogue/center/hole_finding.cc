@@ -221,6 +221,8 @@ void HoleFindingOptions::Check() const {
              "stereo-model: hole.near_min_relative_strength must be in [0, 1]");
   CheckInput(std::isfinite(edge_smoothing_px) && edge_smoothing_px >= 0,
              "stereo-model: hole.edge_smoothing_px must be >= 0");
+  CheckInput(std::isfinite(max_edge_width_ratio) && max_edge_width_ratio >= 1,
+             "stereo-model: hole.max_edge_width_ratio must be >= 1");
   ellipse.Check();
   CheckInput(ransac_iterations >= 0, "stereo-model: hole.ransac_iterations must be >= 0");
   CheckInput(fraction(min_inlier_fraction),
@@ -301,6 +303,52 @@ double EdgeBlurAnisotropy(const HoleFindingOptions& options, const cv::Mat& imag
   if (!cv::solve(normal, rhs, abc, cv::DECOMP_CHOLESKY) || !(abc.at<double>(0) > 0))
     return std::numeric_limits<double>::infinity();
   return std::hypot(abc.at<double>(1), abc.at<double>(2)) / abc.at<double>(0);
+}
+
+FlankEdges SharperFlankEdges(const HoleFindingOptions& options, const cv::Mat& image,
+                             const ImageEllipse& e) {
+  // The profile across each edge, each side, and its spacing, px; its gradient peak is
+  // searched within half of it (the edge is at the middle).
+  constexpr double kHalfLengthPx = 6, kStepPx = 0.5;
+  struct Flanks {
+    cv::Point2d direction;
+    double before_px, peak_px, after_px;  // along the direction, from the edge point
+  };
+  std::vector<std::optional<Flanks>> flanks;
+  std::vector<double> widths_px;
+  for (const cv::Point2d& p : e.inliers_px) {
+    const cv::Point2d d = p - e.ellipse.center_px;
+    const double length = std::hypot(d.x, d.y);
+    flanks.emplace_back();
+    if (!(length > 0)) continue;
+    const cv::Point2d direction = d / length;
+    const LineProfile profile =
+        SampleLine(image, p - kHalfLengthPx * direction, p + kHalfLengthPx * direction, kStepPx);
+    const std::vector<double> gradient = GradientAlongLine(profile, options.edge_smoothing_px);
+    const int quarter = static_cast<int>(gradient.size()) / 4;
+    const int peak = static_cast<int>(
+        std::max_element(gradient.begin() + quarter, gradient.end() - quarter) - gradient.begin());
+    const std::optional<std::pair<double, double>> crossings = HalfMaximumCrossings(gradient, peak);
+    if (!crossings) continue;
+    auto px = [&](double sample) { return sample * kStepPx - kHalfLengthPx; };
+    flanks.back() = Flanks{direction, px(crossings->first), px(peak), px(crossings->second)};
+    widths_px.push_back(px(crossings->second) - px(crossings->first));
+  }
+  FlankEdges out{e.inliers_px, 0};
+  if (widths_px.empty()) return out;
+  std::nth_element(widths_px.begin(), widths_px.begin() + widths_px.size() / 2, widths_px.end());
+  const double median_px = widths_px[widths_px.size() / 2];
+  for (size_t i = 0; i < flanks.size(); ++i) {
+    if (!flanks[i]) continue;
+    const Flanks& f = *flanks[i];
+    if (f.after_px - f.before_px <= options.max_edge_width_ratio * median_px) continue;
+    const double position_px = f.after_px - f.peak_px < f.peak_px - f.before_px
+                                   ? f.after_px - median_px / 2
+                                   : f.before_px + median_px / 2;
+    out.points_px[i] += position_px * f.direction;
+    ++out.moved;
+  }
+  return out;
 }
 
 ImageEllipse FitHoleEllipse(const HoleFindingOptions& options, const cv::Mat& image,

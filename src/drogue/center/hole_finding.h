@@ -71,6 +71,9 @@ struct HoleFindingOptions {
   bool robust_blob_scores = false;
   // Where the hole's edges lie on their gradient peaks (subpixel_edges.h).
   EdgePosition hole_edge_position = EdgePosition::kGradientPeak;
+  // An edge of the hole whose gradient peak is wider at half maximum than this times the
+  // median of the hole's is two steps the blur merged (SharperFlankEdges), ratio.
+  double max_edge_width_ratio = 1.3;
   // Ellipse fits (hole and outline) and their outlier rejection.
   EllipseFitOptions ellipse;
   // Random samples of the robust edge selection of the hole and of the outline's first
@@ -126,6 +129,19 @@ bool HasEnoughInliers(const HoleFindingOptions& options, const ImageEllipse& e);
 // the circle's tilt.
 double EdgeBlurAnisotropy(const HoleFindingOptions& options, const cv::Mat& image,
                           const ImageEllipse& e);
+
+// `e`'s inliers with each edge wider than max_edge_width_ratio times their median width (its
+// gradient's half-maximum width on the line from e's center through it) placed half that
+// median width from its sharper flank's half-maximum crossing, and how many were moved.
+// Such an edge is two steps that the blur merged, a lit strip of the bore's wall inside the
+// rim or a glint on the face beside it, and its gradient peak lies between them; the rim's
+// step is the one whose flank is as steep as a single blurred step's.
+struct FlankEdges {
+  std::vector<cv::Point2d> points_px;
+  int moved = 0;
+};
+FlankEdges SharperFlankEdges(const HoleFindingOptions& options, const cv::Mat& image,
+                             const ImageEllipse& e);
 
 // The hole from `guess_px`: hole_iterations rounds of rays and ellipse.
 ImageEllipse FitHoleEllipse(const HoleFindingOptions& options, const cv::Mat& image,

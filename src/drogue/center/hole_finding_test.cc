@@ -131,6 +131,42 @@ TEST(HoleFinding, EdgeBlurAnisotropyIsMotionBlur) {
   EXPECT_GT(std::abs(blurred_hole.ellipse.semi_axis1_px - blurred_hole.ellipse.semi_axis2_px), 0.3);
 }
 
+// A dark hole (20) in a bright coupling (220) with a lit strip of the bore's wall (120) 4 px
+// wide inside the rim, on its lower 120 degrees.
+double LitWallStrip(double u, double v) {
+  if (!InHole(u, v)) return 220;
+  const bool in_strip = std::hypot(u - kHoleCenterPx.x, v - kHoleCenterPx.y) > kHoleRadiusPx - 4 &&
+                        v - kHoleCenterPx.y > 0.5 * kHoleRadiusPx;
+  return in_strip ? 120 : 20;
+}
+
+TEST(HoleFinding, SharperFlankEdgesPutALitStripsEdgesBackOnTheRim) {
+  const HoleFindingOptions options;
+  // A plain hole's edges are all alike: none moves.
+  const cv::Mat plain =
+      Render(cv::Size(200, 190), [](double u, double v) { return InHole(u, v) ? 20.0 : 220.0; });
+  const ImageEllipse plain_hole = FitHoleEllipse(options, plain, kHoleCenterPx, 40);
+  ASSERT_TRUE(plain_hole.success);
+  EXPECT_EQ(SharperFlankEdges(options, plain, plain_hole).moved, 0);
+  // Defocused by another 1 px, the strip's two steps merge into one wide edge whose gradient
+  // peak lies inside the rim, which moves the hole's center up by about 1 px. On their outer,
+  // sharper flanks the edges are the rim's again.
+  cv::Mat lit = Render(cv::Size(200, 190), LitWallStrip);
+  cv::GaussianBlur(lit.clone(), lit, cv::Size(), 1.0);
+  const ImageEllipse lit_hole = FitHoleEllipse(options, lit, kHoleCenterPx, 40);
+  ASSERT_TRUE(lit_hole.success);
+  const double vertex_error_px = lit_hole.ellipse.center_px.y - kHoleCenterPx.y;
+  EXPECT_LT(vertex_error_px, -0.8);
+  const FlankEdges flank = SharperFlankEdges(options, lit, lit_hole);
+  const double strip_share = static_cast<double>(flank.moved) / lit_hole.inliers_px.size();
+  EXPECT_GT(strip_share, 0.2);  // the strip is a third of the rim
+  EXPECT_LT(strip_share, 0.45);
+  const EllipseFitResult on_rim = FitEllipseToPoints(options.ellipse, flank.points_px);
+  ASSERT_TRUE(on_rim.success);
+  EXPECT_NEAR(on_rim.center_px.x, kHoleCenterPx.x, 0.05);
+  EXPECT_LT(std::abs(on_rim.center_px.y - kHoleCenterPx.y), 0.25 * std::abs(vertex_error_px));
+}
+
 // The outline found is the circle of `radius_px` about `center_px`: its center to 0.1 px, its
 // semi-axes to 0.5 px (an edge a few pixels outside the outline shifts the outline's edge
 // under the blur by tenths of a pixel; on opposite sides alike, so the center stays).

@@ -196,17 +196,38 @@ std::optional<CircleFit3d> FitHoleCircle(const StereoModelOptions& options,
   return circle;
 }
 
-// The hole (steps 1 to 3): its ellipses, its 3D circle, and its edges' blur anisotropy
-// (EdgeBlurAnisotropy, the larger of both images').
+// The hole (steps 1 to 3): its ellipses, its 3D circle, the residual RMS of the circle of its
+// edges as found (the gates' and the confidence's; `circle` may have some of them moved,
+// OnSharperFlanks), and its edges' blur anisotropy (EdgeBlurAnisotropy, the larger of both
+// images').
 struct Hole {
   HoleEllipses ellipses;
   CircleFit3d circle;
+  double found_rms_px = 0;
   double blur_anisotropy = 0;
 };
 
+// `circle` fitted again with both images' widened edges on their sharper flanks
+// (SharperFlankEdges), where any moved and that fit's residual RMS is within max_rms_px;
+// else `circle`.
+CircleFit3d OnSharperFlanks(const StereoModelOptions& options, const Rectification& rect,
+                            const RoiPair& roi, const HoleEllipses& holes,
+                            const CircleFit3d& circle) {
+  const FlankEdges left = SharperFlankEdges(options.hole, roi.left, holes.left);
+  const FlankEdges right = SharperFlankEdges(options.hole, roi.right, holes.right);
+  if (left.moved + right.moved == 0) return circle;
+  HoleEllipses moved = holes;
+  moved.left.inliers_px = left.points_px;
+  moved.right.inliers_px = right.points_px;
+  const CircleFit3d refitted = FitStereoCircle(options, rect, roi, moved.left, moved.right);
+  return refitted.success && refitted.rms_px <= options.max_rms_px ? refitted : circle;
+}
+
 // The hole among the left ROI's dark `blobs`; in a motion-blurred frame
 // (motion_blur_anisotropy) with its edges found again at their half-maximum middles, where
-// that hole's circle fits. nullopt with `why` when a step fails.
+// that hole's circle fits, else with its widened edges on their sharper flanks
+// (OnSharperFlanks: motion blur widens edges along it without a second step). nullopt with
+// `why` when a step fails.
 std::optional<Hole> FindHole(const StereoModelOptions& options, const Rectification& rect,
                              const RoiPair& roi, const std::vector<DarkBlob>& blobs,
                              std::string& why) {
@@ -223,12 +244,13 @@ std::optional<Hole> FindHole(const StereoModelOptions& options, const Rectificat
             FindHoleEllipses(blurred, roi, blobs, blurred_why)) {
       if (const std::optional<CircleFit3d> circle =
               FitHoleCircle(blurred, rect, roi, *found, blurred_why))
-        return Hole{*found, *circle, blur_anisotropy};
+        return Hole{*found, *circle, circle->rms_px, blur_anisotropy};
     }
   }
   const std::optional<CircleFit3d> circle = FitHoleCircle(options, rect, roi, *ellipses, why);
   if (!circle) return std::nullopt;
-  return Hole{*ellipses, *circle, blur_anisotropy};
+  return Hole{*ellipses, OnSharperFlanks(options, rect, roi, *ellipses, *circle), circle->rms_px,
+              blur_anisotropy};
 }
 
 // center_px, center_in_left_mm and sigma_px of `result` from the hole's circle: its center,
@@ -449,7 +471,7 @@ CenterResult StereoModelCenterEstimator::Estimate(const CenterInput& given) cons
                                                            hole->ellipses.right.inliers_px.size())) /
                               options_.hole.num_rays;
   result.confidence =
-      std::clamp(inlier_share * (1 - circle.rms_px / options_.max_rms_px), 0.0, 1.0);
+      std::clamp(inlier_share * (1 - hole->found_rms_px / options_.max_rms_px), 0.0, 1.0);
   result.success = true;
   result.message = "ok";
   return result;

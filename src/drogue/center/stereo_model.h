@@ -14,7 +14,10 @@
 //    ZNCC match of a patch around the left hole along its rows (match/row_zncc.h);
 // 3. a circle in 3D fitted to the edge points of both images (circle_fit_3d.h), started from
 //    the triangulated ellipse centers; it must explain both images (residual RMS, radius,
-//    distance of its projection from each image's ellipse).
+//    distance of its projection from each image's ellipse). Outside motion blur it is
+//    fitted again with the edges wider than the others' (two steps merged by the blur: a
+//    lit strip of the bore's wall, a glint beside the rim) on their sharper flanks
+//    (hole_finding.h's SharperFlankEdges), which gives the center, sigma and normal.
 // The drogue's outline (hole_finding.h; searched near the predicted outline box of
 // CenterInput when there is one, its right-image rays from the left ROI center shifted by a
 // ZNCC match of the whole reduced ROI) gets the same 3D circle fit, held coaxial

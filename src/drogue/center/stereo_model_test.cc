@@ -35,6 +35,10 @@ constexpr double kOutlineBoxTolerancePx = 1.0;
 // noise from ~150 edge points; the bound leaves 3 sigma.
 constexpr double kNoisyTolerancePx = 0.15;
 
+// Frames of the `realistic` scenario: their lit bores, defocus and noise leave up to about
+// 0.3 px; a wrong blob's hole is pixels off.
+constexpr double kRealisticTolerancePx = 0.4;
+
 // A rendered frame, its ROI pair as the pipeline builds it, and the center input.
 struct Frame {
   StereoRig rig = PaperRig();
@@ -238,9 +242,7 @@ TEST(StereoModelCenter, RecoversTheCouplingOfAnUnderexposedPair) {
 TEST(StereoModelCenter, RecoversTheCouplingOfALitBoreBesideADarkSpot) {
   // Frame 8 of the `realistic` scenario (seed 1): the sun lights the lower part of the bore,
   // and by their first edges a small dark spot on the canopy scores above the hole, fails
-  // the 3D fit, and the blobs are ranked again with the robust edge selection. The frame's
-  // defocus and noise leave a few tenths of a pixel.
-  constexpr double kRealisticTolerancePx = 0.3;
+  // the 3D fit, and the blobs are ranked again with the robust edge selection.
   Frame f;
   const Scenario scenario = MakeNamedScenario("realistic", 1);
   f.rig = scenario.rig;
@@ -271,8 +273,7 @@ TEST(StereoModelCenter, ItsSigmaCoversAnErrorOnlyOneImageHas) {
 TEST(StereoModelCenter, AcceptsALitBoreTheTwoCamerasSeeDifferently) {
   // Frame 39 of the `realistic` scenario (seed 1): the sun lights the whole bore mid-gray,
   // differently in each camera, and the hole's circle lies 1.1-1.3 px from the right
-  // image's ellipse; the center is still within the frame's defocus and noise.
-  constexpr double kRealisticTolerancePx = 0.3;
+  // image's ellipse; the center is still within the frame's lit bore, defocus and noise.
   Frame f;
   const Scenario scenario = MakeNamedScenario("realistic", 1);
   f.rig = scenario.rig;

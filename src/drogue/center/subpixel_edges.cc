@@ -117,12 +117,19 @@ std::optional<double> HalfMaximumMiddle(const std::vector<double>& g, int peak) 
 
 }  // namespace
 
-std::optional<double> HalfMaximumWidth(const std::vector<double>& gradient, int peak) {
+std::optional<std::pair<double, double>> HalfMaximumCrossings(const std::vector<double>& gradient,
+                                                               int peak) {
   double left, right;
   if (peak < 1 || peak + 1 >= static_cast<int>(gradient.size()) || !(gradient[peak] > 0) ||
       !LevelCrossings(gradient, peak, gradient[peak] / 2, left, right))
     return std::nullopt;
-  return right - left;
+  return std::make_pair(left, right);
+}
+
+std::optional<double> HalfMaximumWidth(const std::vector<double>& gradient, int peak) {
+  const std::optional<std::pair<double, double>> crossings = HalfMaximumCrossings(gradient, peak);
+  if (!crossings) return std::nullopt;
+  return crossings->second - crossings->first;
 }
 
 LineProfile SampleLine(const cv::Mat& gray, cv::Point2d from_px, cv::Point2d to_px,

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -34,9 +35,13 @@ LineProfile SampleLine(const cv::Mat& gray, cv::Point2d from_px, cv::Point2d to_
 // differences inside and 0 at both ends.
 std::vector<double> GradientAlongLine(const LineProfile& profile, double smoothing_px);
 
-// The width of the positive peak of `gradient` at index `peak` at half its height, samples;
-// nullopt where it is not measured (the half height beyond the profile's ends, or past a
-// higher value).
+// Where the positive peak of `gradient` at index `peak` falls to half its height before and
+// after it, samples (linear interpolation); nullopt where not measured (the half height
+// beyond the profile's ends, or past a higher value).
+std::optional<std::pair<double, double>> HalfMaximumCrossings(const std::vector<double>& gradient,
+                                                               int peak);
+
+// The width of that peak at half its height (HalfMaximumCrossings), samples.
 std::optional<double> HalfMaximumWidth(const std::vector<double>& gradient, int peak);
 
 enum class EdgePolarity {

@@ -112,6 +112,18 @@ TEST(HalfMaximumWidth, IsAGaussiansWidthAndAMotionsLength) {
   EXPECT_FALSE(width(KinkedStepProfile(1.0, 0, 1.0, 120, 0, 0)));
 }
 
+TEST(HalfMaximumCrossings, LieHalfTheWidthEitherSideOfABlurredStep) {
+  const LineProfile profile = KinkedStepProfile(30.2, 0, 2.0, 120, 0, 0);
+  const std::vector<double> gradient = GradientAlongLine(profile, 1.0);
+  const int peak = static_cast<int>(std::max_element(gradient.begin(), gradient.end()) -
+                                    gradient.begin());
+  const std::optional<std::pair<double, double>> crossings = HalfMaximumCrossings(gradient, peak);
+  ASSERT_TRUE(crossings);
+  // Linear interpolation between samples of a Gaussian 2.3 samples wide: a few hundredths.
+  EXPECT_NEAR((crossings->first + crossings->second) / 2, 30.2, 0.05);
+  EXPECT_DOUBLE_EQ(crossings->second - crossings->first, *HalfMaximumWidth(gradient, peak));
+}
+
 TEST(SampleLine, InterpolatesALinearRampExactly) {
   cv::Mat ramp(20, 30, CV_32F);
   for (int v = 0; v < ramp.rows; ++v)
