@@ -239,30 +239,43 @@ TEST(StereoModelCenter, RecoversTheCouplingOfAnUnderexposedPair) {
   ExpectCenterWithin(f, kUnderexposedTolerancePx);
 }
 
-TEST(StereoModelCenter, RecoversTheCouplingOfALitBoreBesideADarkSpot) {
-  // Frame 8 of the `realistic` scenario (seed 1): the sun lights the lower part of the bore,
-  // and by their first edges a small dark spot on the canopy scores above the hole, fails
-  // the 3D fit, and the blobs are ranked again with the robust edge selection.
+// stereo-model on frame `frame` of the `realistic` scenario (seed 1), in the ROI pair of
+// `detector_box_px` with the pipeline's 10 px compensation, is within kRealisticTolerancePx.
+void ExpectRealisticFrameWithinTolerance(int frame, const cv::Rect2d& detector_box_px) {
   Frame f;
   const Scenario scenario = MakeNamedScenario("realistic", 1);
   f.rig = scenario.rig;
   f.rect = ComputeRectification(f.rig);
-  f.stereo = RenderScenarioFrame(scenario, 8);
-  // The detector's box of this frame (drogue track), with the pipeline's 10 px compensation.
-  BuildRoi(f, cv::Rect2d(688.56 - 10, 548.47 - 10, 259.51 + 20, 259.34 + 20));
+  f.stereo = RenderScenarioFrame(scenario, frame);
+  BuildRoi(f, cv::Rect2d(detector_box_px.x - 10, detector_box_px.y - 10,
+                         detector_box_px.width + 20, detector_box_px.height + 20));
   ExpectCenterWithin(f, kRealisticTolerancePx);
+}
+
+TEST(StereoModelCenter, RecoversTheCouplingOfALitBoreBesideADarkSpot) {
+  // Frame 8 of the `realistic` scenario (seed 1): the sun lights the lower part of the bore,
+  // and by their first edges a small dark spot on the canopy scores above the hole, fails
+  // the 3D fit, and the blobs are ranked again with the robust edge selection.
+  // The detector's box of this frame (drogue track).
+  ExpectRealisticFrameWithinTolerance(8, cv::Rect2d(688.56, 548.47, 259.51, 259.34));
+}
+
+// stereo-model on `f` with its right rectified ROI warped by `warp` (cv::warpAffine's
+// forward map, borders replicated).
+CenterResult EstimateWithRightRoiWarped(Frame f, const cv::Matx23d& warp) {
+  cv::warpAffine(f.roi.right.clone(), f.roi.right, warp, f.roi.right.size(), cv::INTER_LINEAR,
+                 cv::BORDER_REPLICATE);
+  return StereoModelCenterEstimator(StereoModelOptions{}).Estimate(f.Input());
 }
 
 TEST(StereoModelCenter, ItsSigmaCoversAnErrorOnlyOneImageHas) {
   // The right rectified ROI moved down by 0.4 px, as a glint or a miscalibration would move
   // one image's edges: no 3D circle explains it, the center moves by about half of it, and
   // sigma_px takes it in: sqrt(3/8) 0.4 = 0.24 px (stereo_model.cc, SetCenter).
-  Frame f = Render(FacingPose({0, 0, 2000}), false);
+  const Frame f = Render(FacingPose({0, 0, 2000}), false);
   ASSERT_TRUE(f.roi.success) << f.roi.message;
   constexpr double kShiftPx = 0.4;
-  cv::warpAffine(f.roi.right.clone(), f.roi.right, cv::Matx23d(1, 0, 0, 0, 1, kShiftPx),
-                 f.roi.right.size(), cv::INTER_LINEAR, cv::BORDER_REPLICATE);
-  const CenterResult r = StereoModelCenterEstimator(StereoModelOptions{}).Estimate(f.Input());
+  const CenterResult r = EstimateWithRightRoiWarped(f, cv::Matx23d(1, 0, 0, 0, 1, kShiftPx));
   ASSERT_TRUE(r.success) << r.message;
   ASSERT_TRUE(r.sigma_px);
   const cv::Point2d error = r.center_px - f.stereo.ground_truth->center_px;
@@ -274,31 +287,22 @@ TEST(StereoModelCenter, AcceptsALitBoreTheTwoCamerasSeeDifferently) {
   // Frame 39 of the `realistic` scenario (seed 1): the sun lights the whole bore mid-gray,
   // differently in each camera, and the hole's circle lies 1.1-1.3 px from the right
   // image's ellipse; the center is still within the frame's lit bore, defocus and noise.
-  Frame f;
-  const Scenario scenario = MakeNamedScenario("realistic", 1);
-  f.rig = scenario.rig;
-  f.rect = ComputeRectification(f.rig);
-  f.stereo = RenderScenarioFrame(scenario, 39);
-  // The detector's box of this frame (drogue track), with the pipeline's 10 px compensation.
-  BuildRoi(f, cv::Rect2d(908.10 - 10, 608.30 - 10, 259.51 + 20, 259.34 + 20));
-  ExpectCenterWithin(f, kRealisticTolerancePx);
+  ExpectRealisticFrameWithinTolerance(39, cv::Rect2d(908.10, 608.30, 259.51, 259.34));
 }
 
 TEST(StereoModelCenter, ReportsLostWhenTheImagesSeeDifferentEdges) {
   // The right rectified ROI stretched vertically by 20% about the hole's center there: its
   // hole's top and bottom lie 4 px beyond the left one's rows, as if the right camera saw
   // another edge there; no circle explains both images.
-  Frame f = Render(FacingPose({0, 0, 2000}), false);
+  const Frame f = Render(FacingPose({0, 0, 2000}), false);
   ASSERT_TRUE(f.roi.success) << f.roi.message;
   constexpr double kScale = 1.2;
   const cv::Vec3d center_rect_mm =
       f.rect.R1 * cv::Vec3d(f.stereo.ground_truth->center_in_left_mm);
   const double c_y = ProjectRectified(f.rect, {f.rect.baseline_mm, 0, 0}, center_rect_mm).y -
                      f.roi.right_roi_rect_px.y;
-  cv::warpAffine(f.roi.right.clone(), f.roi.right,
-                 cv::Matx23d(1, 0, 0, 0, kScale, (1 - kScale) * c_y),
-                 f.roi.right.size(), cv::INTER_LINEAR, cv::BORDER_REPLICATE);
-  const CenterResult r = StereoModelCenterEstimator(StereoModelOptions{}).Estimate(f.Input());
+  const CenterResult r =
+      EstimateWithRightRoiWarped(f, cv::Matx23d(1, 0, 0, 0, kScale, (1 - kScale) * c_y));
   EXPECT_FALSE(r.success);
 }
 
