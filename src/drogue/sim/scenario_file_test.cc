@@ -288,7 +288,7 @@ TEST(LoadScenarioFile, TheCommittedExampleFilesLoad) {
   const std::vector<std::pair<const char*, int>> files = {
       {"sweep-horizontal.yaml", 0}, {"poses-tilted.yaml", 0}, {"probe-fixed.yaml", 0},
       {"unseen.yaml", 1},           {"unseen-paper-like.yaml", 1}, {"fresh-a.yaml", 0},
-      {"fresh-b.yaml", 0}};
+      {"fresh-b.yaml", 0},          {"realistic-sequence.yaml", 0}, {"lit-bore-wall.yaml", 0}};
   for (const auto& [name, skipped] : files) {
     const Scenario s = LoadScenarioFile(std::string(DROGUE_DATA_DIR) + "/scenarios/" + name);
     EXPECT_FALSE(s.frames.empty()) << name;
