@@ -191,6 +191,38 @@ void NearestToEllipseFirst(const EllipseFitResult& expected, std::vector<RayEdge
     std::iter_swap(ray.begin(), std::min_element(ray.begin(), ray.end(), nearer));
 }
 
+// An edge's gradient peak on the line from `center_px` through the edge point `edge_px`:
+// the line's direction and, along it from the edge point, px, where the peak falls to half
+// before it, its top (searched within `peak_within_px` of the edge point), and where it
+// falls to half after it (HalfMaximumCrossings); the profile spans kEdgeHalfLengthPx each
+// side, sampled every `step_px`. nullopt where not measured.
+constexpr double kEdgeHalfLengthPx = 6;
+struct EdgeFlanks {
+  cv::Point2d direction;
+  double before_px = 0, peak_px = 0, after_px = 0;
+};
+std::optional<EdgeFlanks> MeasureEdgeFlanks(const HoleFindingOptions& options,
+                                            const cv::Mat& image, cv::Point2d center_px,
+                                            cv::Point2d edge_px, double step_px,
+                                            double peak_within_px) {
+  const cv::Point2d d = edge_px - center_px;
+  const double length = std::hypot(d.x, d.y);
+  if (!(length > 0)) return std::nullopt;
+  const cv::Point2d direction = d / length;
+  const LineProfile profile = SampleLine(image, edge_px - kEdgeHalfLengthPx * direction,
+                                         edge_px + kEdgeHalfLengthPx * direction, step_px);
+  const std::vector<double> gradient = GradientAlongLine(profile, options.edge_smoothing_px);
+  const int middle = static_cast<int>(std::lround(kEdgeHalfLengthPx / step_px));
+  const int reach = static_cast<int>(std::lround(peak_within_px / step_px));
+  const auto first = gradient.begin() + std::max(0, middle - reach);
+  const auto last = gradient.begin() + std::min(static_cast<int>(gradient.size()) - 1, middle + reach);
+  const int peak = static_cast<int>(std::max_element(first, last + 1) - gradient.begin());
+  const std::optional<std::pair<double, double>> crossings = HalfMaximumCrossings(gradient, peak);
+  if (!crossings) return std::nullopt;
+  auto px = [&](double sample) { return sample * step_px - kEdgeHalfLengthPx; };
+  return EdgeFlanks{direction, px(crossings->first), px(peak), px(crossings->second)};
+}
+
 }  // namespace
 
 void HoleFindingOptions::Check() const {
@@ -278,24 +310,16 @@ bool HasEnoughInliers(const HoleFindingOptions& options, const ImageEllipse& e) 
 
 double EdgeBlurAnisotropy(const HoleFindingOptions& options, const cv::Mat& image,
                           const ImageEllipse& e) {
-  constexpr double kHalfLengthPx = 6;  // the profile across the edge, each side
   cv::Mat normal = cv::Mat::zeros(3, 3, CV_64F), rhs = cv::Mat::zeros(3, 1, CV_64F);
   for (const cv::Point2d& p : e.inliers_px) {
-    const cv::Point2d d = p - e.ellipse.center_px;
-    const double length = std::hypot(d.x, d.y);
-    if (!(length > 0)) continue;
-    const cv::Point2d direction = d / length;
-    const LineProfile profile =
-        SampleLine(image, p - kHalfLengthPx * direction, p + kHalfLengthPx * direction, 1.0);
-    const std::vector<double> gradient = GradientAlongLine(profile, options.edge_smoothing_px);
-    const int peak = static_cast<int>(std::max_element(gradient.begin(), gradient.end()) -
-                                      gradient.begin());
-    const std::optional<double> width = HalfMaximumWidth(gradient, peak);
-    if (!width) continue;
-    const double t = 2 * std::atan2(direction.y, direction.x);
+    const std::optional<EdgeFlanks> f =
+        MeasureEdgeFlanks(options, image, e.ellipse.center_px, p, 1.0, kEdgeHalfLengthPx);
+    if (!f) continue;
+    const double width = f->after_px - f->before_px;
+    const double t = 2 * std::atan2(f->direction.y, f->direction.x);
     const double basis[3] = {1, std::cos(t), std::sin(t)};
     for (int i = 0; i < 3; ++i) {
-      rhs.at<double>(i) += basis[i] * *width * *width;
+      rhs.at<double>(i) += basis[i] * width * width;
       for (int j = 0; j < 3; ++j) normal.at<double>(i, j) += basis[i] * basis[j];
     }
   }
@@ -307,32 +331,13 @@ double EdgeBlurAnisotropy(const HoleFindingOptions& options, const cv::Mat& imag
 
 FlankEdges SharperFlankEdges(const HoleFindingOptions& options, const cv::Mat& image,
                              const ImageEllipse& e) {
-  // The profile across each edge, each side, and its spacing, px; its gradient peak is
-  // searched within half of it (the edge is at the middle).
-  constexpr double kHalfLengthPx = 6, kStepPx = 0.5;
-  struct Flanks {
-    cv::Point2d direction;
-    double before_px, peak_px, after_px;  // along the direction, from the edge point
-  };
-  std::vector<std::optional<Flanks>> flanks;
+  // Half-pixel samples; the peak within half the profile of the edge point.
+  std::vector<std::optional<EdgeFlanks>> flanks;
   std::vector<double> widths_px;
   for (const cv::Point2d& p : e.inliers_px) {
-    const cv::Point2d d = p - e.ellipse.center_px;
-    const double length = std::hypot(d.x, d.y);
-    flanks.emplace_back();
-    if (!(length > 0)) continue;
-    const cv::Point2d direction = d / length;
-    const LineProfile profile =
-        SampleLine(image, p - kHalfLengthPx * direction, p + kHalfLengthPx * direction, kStepPx);
-    const std::vector<double> gradient = GradientAlongLine(profile, options.edge_smoothing_px);
-    const int quarter = static_cast<int>(gradient.size()) / 4;
-    const int peak = static_cast<int>(
-        std::max_element(gradient.begin() + quarter, gradient.end() - quarter) - gradient.begin());
-    const std::optional<std::pair<double, double>> crossings = HalfMaximumCrossings(gradient, peak);
-    if (!crossings) continue;
-    auto px = [&](double sample) { return sample * kStepPx - kHalfLengthPx; };
-    flanks.back() = Flanks{direction, px(crossings->first), px(peak), px(crossings->second)};
-    widths_px.push_back(px(crossings->second) - px(crossings->first));
+    flanks.push_back(
+        MeasureEdgeFlanks(options, image, e.ellipse.center_px, p, 0.5, kEdgeHalfLengthPx / 2));
+    if (flanks.back()) widths_px.push_back(flanks.back()->after_px - flanks.back()->before_px);
   }
   FlankEdges out{e.inliers_px, 0};
   if (widths_px.empty()) return out;
@@ -340,7 +345,7 @@ FlankEdges SharperFlankEdges(const HoleFindingOptions& options, const cv::Mat& i
   const double median_px = widths_px[widths_px.size() / 2];
   for (size_t i = 0; i < flanks.size(); ++i) {
     if (!flanks[i]) continue;
-    const Flanks& f = *flanks[i];
+    const EdgeFlanks& f = *flanks[i];
     if (f.after_px - f.before_px <= options.max_edge_width_ratio * median_px) continue;
     const double position_px = f.after_px - f.peak_px < f.peak_px - f.before_px
                                    ? f.after_px - median_px / 2

@@ -120,7 +120,7 @@ bool HasEnoughInliers(const HoleFindingOptions& options, const ImageEllipse& e);
 
 // How much the edge's blur width depends on its direction around `e` (0: the same all
 // round), ratio: on the line from e's center through each inlier, the edge's width w =
-// its gradient peak's width at half maximum (HalfMaximumWidth: 2.355 sigma for a Gaussian
+// its gradient peak's width at half maximum (HalfMaximumCrossings: 2.355 sigma for a Gaussian
 // blur, about the blur's length for a motion's box; glints and shading, which change the
 // step's contrast, leave it alone), and w^2 fitted by
 // a + b cos 2t + c sin 2t over the direction t; the result is sqrt(b^2 + c^2) / a. Defocus

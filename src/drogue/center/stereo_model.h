@@ -30,9 +30,9 @@
 // fit succeeds with an RMS residual of at most max_outline_axis_rms_px (an outline fit with
 // a larger RMS is pulled by background edges, and its center with it); otherwise from the
 // hole circle's normal only if that normal's predicted 1-sigma error (its covariance, for
-// correlated edge points as circle_fit_3d.h estimates them) is at most max_hole_axis_sigma_deg (a small
-// hole's normal is poorly fixed by perspective, and its actual error exceeds the predicted
-// sigma) and its edges are not blurred along one direction more than others (motion blur,
+// correlated edge points as circle_fit_3d.h estimates them) is at most
+// max_hole_axis_sigma_deg (a small hole's normal is poorly fixed by perspective, and its
+// actual error exceeds the predicted sigma) and its edges are not blurred along one direction more than others (motion blur,
 // max_hole_axis_blur_anisotropy); otherwise none.
 // Frames the model does not explain (no dark blob, too few edge points, large residuals,
 // left and right disagreeing) come out lost, not as a wrong center.
@@ -88,7 +88,8 @@ struct StereoModelOptions {
 // (ProjectToLeft); center_in_left_mm that center; axis_in_left from the outline's center to
 // the hole's, or the hole's normal, or none (the rule in the header's comment), away from
 // the camera; sigma_px from the covariance of the center propagated through the
-// projection and from the two images' vertical disagreement (circle_fit_3d.h); confidence from the inlier share and the residual RMS; diagnostics the
+// projection and from the two images' vertical disagreement (circle_fit_3d.h); confidence
+// from the inlier share and the residual RMS of the hole's edges as found; diagnostics the
 // hole's left edge points (EdgeFitDiagnostics); outline_box_px the box of the outline circle's
 // image in the raw left image (the extremes of its projected points, as the simulator's
 // ProjectDrogueBoxes) when its RMS residual is at most max_outline_rms_px.

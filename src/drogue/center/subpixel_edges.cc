@@ -76,8 +76,9 @@ double At(const std::vector<double>& g, double x) {
 // EdgePosition::kHalfMaximumMiddle of the peak of `g` (positive there) at `peak`, samples;
 // nullopt where the width is not measured.
 std::optional<double> HalfMaximumMiddle(const std::vector<double>& g, int peak) {
-  double left, right;
-  if (!LevelCrossings(g, peak, g[peak] / 2, left, right)) return std::nullopt;
+  const std::optional<std::pair<double, double>> crossings = HalfMaximumCrossings(g, peak);
+  if (!crossings) return std::nullopt;
+  double left = crossings->first, right = crossings->second;
   // The baseline's ends: 1.5 half-widths beyond the width, 2.9 sigma from a Gaussian peak's
   // top, where it has fallen to about 1% of it.
   const double margin = 1.5 * (right - left) / 2;
@@ -124,12 +125,6 @@ std::optional<std::pair<double, double>> HalfMaximumCrossings(const std::vector<
       !LevelCrossings(gradient, peak, gradient[peak] / 2, left, right))
     return std::nullopt;
   return std::make_pair(left, right);
-}
-
-std::optional<double> HalfMaximumWidth(const std::vector<double>& gradient, int peak) {
-  const std::optional<std::pair<double, double>> crossings = HalfMaximumCrossings(gradient, peak);
-  if (!crossings) return std::nullopt;
-  return crossings->second - crossings->first;
 }
 
 LineProfile SampleLine(const cv::Mat& gray, cv::Point2d from_px, cv::Point2d to_px,

@@ -41,8 +41,6 @@ std::vector<double> GradientAlongLine(const LineProfile& profile, double smoothi
 std::optional<std::pair<double, double>> HalfMaximumCrossings(const std::vector<double>& gradient,
                                                                int peak);
 
-// The width of that peak at half its height (HalfMaximumCrossings), samples.
-std::optional<double> HalfMaximumWidth(const std::vector<double>& gradient, int peak);
 
 enum class EdgePolarity {
   kAny,

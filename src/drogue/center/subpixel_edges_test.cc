@@ -94,14 +94,15 @@ TEST(FindSubpixelEdges, HalfMaximumMiddleFallsBackToTheVertexAtTheProfilesEnd) {
                    EdgePositionPx(profile, EdgePosition::kGradientPeak));
 }
 
-TEST(HalfMaximumWidth, IsAGaussiansWidthAndAMotionsLength) {
+TEST(HalfMaximumCrossings, AreAGaussiansWidthAndAMotionsLengthApart) {
   // Gaussian: 2.355 sigma, sigma^2 the blur's (4), the smoothing's (1) and the central
   // difference's (1/3) variances; a 10 px motion: about 10 px. None at the profile's end.
   const auto width = [](const LineProfile& profile) {
     const std::vector<double> gradient = GradientAlongLine(profile, 1.0);
     const int peak = static_cast<int>(std::max_element(gradient.begin(), gradient.end()) -
                                       gradient.begin());
-    return HalfMaximumWidth(gradient, peak);
+    const std::optional<std::pair<double, double>> crossings = HalfMaximumCrossings(gradient, peak);
+    return crossings ? std::optional<double>(crossings->second - crossings->first) : std::nullopt;
   };
   const std::optional<double> gaussian = width(KinkedStepProfile(30.2, 0, 2.0, 120, 0, 0));
   ASSERT_TRUE(gaussian);
@@ -121,7 +122,6 @@ TEST(HalfMaximumCrossings, LieHalfTheWidthEitherSideOfABlurredStep) {
   ASSERT_TRUE(crossings);
   // Linear interpolation between samples of a Gaussian 2.3 samples wide: a few hundredths.
   EXPECT_NEAR((crossings->first + crossings->second) / 2, 30.2, 0.05);
-  EXPECT_DOUBLE_EQ(crossings->second - crossings->first, *HalfMaximumWidth(gradient, peak));
 }
 
 TEST(SampleLine, InterpolatesALinearRampExactly) {
