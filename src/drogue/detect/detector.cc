@@ -27,8 +27,11 @@ class BoostedDetector : public Detector {
                "Detect: the image must be a non-empty 8-bit gray image");
     DetectionResult result;
     const cv::Mat reduced = ReduceImage(left_gray_full, options_.resize_scale);
+    DetectorOptions scan = options_;  // down to the neighbours' score
+    scan.score_threshold = std::min(options_.score_threshold, 0.0);
     std::vector<Detection> windows =
-        ScanImage(model_, options_, reduced, &result.windows_scanned);
+        WithNeighbors(ScanImage(model_, scan, reduced, &result.windows_scanned),
+                      options_.score_threshold, options_.min_neighbors);
     for (Detection& window : windows) {
       const cv::Rect2d& b = window.box_full_px;
       const double s = options_.resize_scale;
@@ -54,6 +57,7 @@ void DetectorOptions::Check() const {
   CheckInput(max_box_px >= min_box_px, "DetectorOptions.max_box_px must be >= min_box_px");
   CheckInput(scale_step > 1, "DetectorOptions.scale_step must be > 1");
   CheckInput(stride_px >= 1, "DetectorOptions.stride_px must be >= 1");
+  CheckInput(min_neighbors >= 0, "DetectorOptions.min_neighbors must be >= 0");
   CheckInput(nms_iou > 0 && nms_iou <= 1, "DetectorOptions.nms_iou must be in (0, 1]");
   CheckInput(max_detections >= 1, "DetectorOptions.max_detections must be >= 1");
 }
@@ -101,6 +105,36 @@ std::vector<ScanLevel> MakeScanPyramid(const DetectorOptions& options, const cv:
   return levels;
 }
 
+namespace {
+
+// Scores windows of one pyramid level whose channels are `channels`, computed on the level's
+// sub-image at `origin` (level px); `add` gets each window's upper-left corner (level px) and
+// score when the cascade does not reject it.
+class WindowScorer {
+ public:
+  WindowScorer(const BoostedModel& model, const cv::Mat& sub_image, cv::Point origin, int grid_px)
+      : model_(model),
+        channels_(ComputeChannels(sub_image, grid_px)),
+        offsets_(FeatureOffsets(channels_)),
+        origin_(origin) {}
+
+  bool Score(int x0, int y0, float* score) const {
+    const int g = channels_.grid_px;
+    const float* window = channels_.planes[0].ptr<float>() +
+                          (y0 - origin_.y) / g * channels_.planes[0].step1() +
+                          (x0 - origin_.x) / g;
+    return model_.Score([&](int f) { return window[offsets_[f]]; }, score);
+  }
+
+ private:
+  const BoostedModel& model_;
+  Channels channels_;
+  std::vector<int> offsets_;
+  cv::Point origin_;
+};
+
+}  // namespace
+
 std::vector<Detection> ScanImage(const BoostedModel& model, const DetectorOptions& options,
                                  const cv::Mat& gray, int* windows_scanned) {
   options.Check();
@@ -108,23 +142,56 @@ std::vector<Detection> ScanImage(const BoostedModel& model, const DetectorOption
              "ScanImage: the image must be a non-empty 8-bit gray image");
   // Windows start on multiples of the stride: the channels are needed only at those.
   const int grid_px = std::gcd(options.stride_px, kCellPx);
+  const int reach = options.refine ? options.stride_px - 1 : 0;  // refinement, level px
+  // Margin of the refinement's channels beyond its windows: the Sobel and the 11 px
+  // normalization box see the same pixels as on the whole level.
+  constexpr int kChannelMarginPx = 8;
   std::vector<Detection> detections;
   int scanned = 0;
   for (const ScanLevel& level : MakeScanPyramid(options, gray)) {
-    const Channels channels = ComputeChannels(level.image, grid_px);
-    const std::vector<int> offsets = FeatureOffsets(channels);
-    const int stride = static_cast<int>(channels.planes[0].step1());
-    const float* data = channels.planes[0].ptr<float>();
+    const cv::Rect level_rect(0, 0, level.image.cols, level.image.rows);
+    const auto add = [&](int x0, int y0, float score) {
+      detections.push_back(
+          {cv::Rect2d(x0 * level.fx, y0 * level.fy, kObjectPx * level.fx, kObjectPx * level.fy),
+           score});
+    };
+    const WindowScorer coarse(model, level.image, {0, 0}, grid_px);
+    std::vector<cv::Point> seeds;  // windows of the boosting decision, refined around
     for (int y0 = 0; y0 + kWindowPx <= level.image.rows; y0 += options.stride_px) {
       for (int x0 = 0; x0 + kWindowPx <= level.image.cols; x0 += options.stride_px) {
         ++scanned;
-        const float* window = data + y0 / grid_px * stride + x0 / grid_px;
-        const auto feature = [&](int f_index) { return window[offsets[f_index]]; };
         float score = 0;
-        if (!model.Score(feature, &score) || score < options.score_threshold) continue;
-        detections.push_back(
-            {cv::Rect2d(x0 * level.fx, y0 * level.fy, kObjectPx * level.fx, kObjectPx * level.fy),
-             score});
+        if (!coarse.Score(x0, y0, &score)) continue;
+        if (reach > 0 && score >= 0) seeds.emplace_back(x0, y0);
+        if (score >= options.score_threshold) add(x0, y0, score);
+      }
+    }
+    if (seeds.empty()) continue;
+    // Every window within `reach` of a seed, at a 1 px step, on channels of the sub-image
+    // that holds them all.
+    cv::Rect span = cv::boundingRect(seeds);
+    span = cv::Rect(span.x - reach, span.y - reach, span.width + 2 * reach, span.height + 2 * reach) &
+           cv::Rect(0, 0, level.image.cols - kWindowPx + 1, level.image.rows - kWindowPx + 1);
+    const cv::Rect sub =
+        cv::Rect(span.x - kChannelMarginPx, span.y - kChannelMarginPx,
+                 span.width + kWindowPx - 1 + 2 * kChannelMarginPx,
+                 span.height + kWindowPx - 1 + 2 * kChannelMarginPx) &
+        level_rect;
+    const WindowScorer fine(model, level.image(sub), sub.tl(), 1);
+    cv::Mat tried = cv::Mat::zeros(span.size(), CV_8U);
+    for (const cv::Point& seed : seeds) {
+      for (int y0 = seed.y - reach; y0 <= seed.y + reach; ++y0) {
+        for (int x0 = seed.x - reach; x0 <= seed.x + reach; ++x0) {
+          const cv::Point at(x0, y0);
+          if (!span.contains(at) || (x0 % options.stride_px == 0 && y0 % options.stride_px == 0))
+            continue;  // outside the level, or a window of the coarse scan
+          uchar& done = tried.at<uchar>(at - span.tl());
+          if (done) continue;
+          done = 1;
+          ++scanned;
+          float score = 0;
+          if (fine.Score(x0, y0, &score) && score >= options.score_threshold) add(x0, y0, score);
+        }
       }
     }
   }
@@ -136,6 +203,22 @@ double IntersectionOverUnion(const cv::Rect2d& a, const cv::Rect2d& b) {
   const double intersection = (a & b).area();
   const double union_area = a.area() + b.area() - intersection;
   return union_area > 0 ? intersection / union_area : 0;
+}
+
+std::vector<Detection> WithNeighbors(const std::vector<Detection>& windows,
+                                     double score_threshold, int min_neighbors) {
+  std::vector<Detection> kept;
+  for (size_t i = 0; i < windows.size(); ++i) {
+    if (windows[i].score < score_threshold) continue;
+    int neighbors = 0;
+    for (size_t j = 0; j < windows.size() && neighbors < min_neighbors; ++j) {
+      neighbors += j != i && windows[j].score >= 0 &&
+                   IntersectionOverUnion(windows[i].box_full_px, windows[j].box_full_px) >
+                       kNeighborIou;
+    }
+    if (neighbors >= min_neighbors) kept.push_back(windows[i]);
+  }
+  return kept;
 }
 
 std::vector<Detection> SuppressNonMaxima(std::vector<Detection> detections, double iou,

@@ -11,7 +11,8 @@
 // own scan: a pyramid of the reduced image in which a square
 // window slides with a stride of `stride_px`; its central kObjectPx square is the drogue's
 // outline box (the drogue seen roughly frontally is a circle, so a square window over the
-// rim fits). Windows scoring >= score_threshold are kept, then non-maximum suppression.
+// rim fits). Windows scoring >= score_threshold that have min_neighbors neighbours
+// (WithNeighbors) are kept, then non-maximum suppression.
 //
 // Image sizes (eq. 1, track/resize.h): the detector runs on the left image reduced by
 // resize_scale, averaged over resize_scale² blocks; with no box known yet the processed
@@ -39,6 +40,10 @@ struct DetectorOptions {
   double max_box_px = 900;       // largest outline box side searched, full px (≈ 0.75 m)
   double scale_step = 1.1892;    // size ratio of consecutive pyramid levels (2^(1/4))
   int stride_px = 2;             // window step, pyramid-level px
+  // Around every window of the boosting decision (score >= 0) the scan also tries, at a 1 px
+  // step, the windows less than stride_px away: a drogue's best window and the neighbours
+  // min_neighbors asks for, at a small part of the cost of a 1 px step everywhere.
+  bool refine = true;
   // Boosted score a window needs (0 = the boosting decision). Chosen on validation renders
   // of the committed model, held out from training and from the evaluation: below the score
   // of nearly every drogue there (the rare lower one is a weak candidate of stage_one.h),
@@ -46,6 +51,12 @@ struct DetectorOptions {
   // 2000003 --eval-positives 50 --thresholds 10,20,30` gives the recall and false positives
   // at each threshold).
   double score_threshold = 20;
+  // Neighbours a kept window needs (WithNeighbors; the minNeighbors of OpenCV's
+  // CascadeClassifier, after Viola and Jones): a drogue scores over neighbouring positions
+  // and sizes of the window, as training jitters its box, while a pattern training never saw
+  // can score high in a window or two alone. Chosen with score_threshold on the same
+  // validation renders (0 = every window counts).
+  int min_neighbors = 4;
   double nms_iou = 0.3;          // a box overlapping a better one above this IoU is dropped
   int max_detections = 10;       // detections returned at most, count
 
@@ -90,11 +101,21 @@ struct ScanLevel {
 };
 std::vector<ScanLevel> MakeScanPyramid(const DetectorOptions& options, const cv::Mat& gray);
 
-// Every window of the (already reduced) gray image that passes score_threshold, boxes in
-// that image's pixels, before NMS; `windows_scanned` counts the windows tried. Used by the
-// detector and by training to mine hard negatives.
+// Every window of the (already reduced) gray image that passes score_threshold, those of
+// the stride and (refine) those around the stride's windows of score >= 0; boxes in that
+// image's pixels, before NMS and the neighbours' test; `windows_scanned` counts the windows
+// tried. Used by the detector and by training to mine hard negatives.
 std::vector<Detection> ScanImage(const BoostedModel& model, const DetectorOptions& options,
                                  const cv::Mat& gray, int* windows_scanned = nullptr);
+
+// A window's neighbours are the other windows of the boosting decision (score >= 0) that
+// overlap it at IoU > kNeighborIou.
+constexpr double kNeighborIou = 0.5;
+
+// The windows scoring >= score_threshold that have at least min_neighbors neighbours among
+// `windows` (a scan down to score 0 or lower), in their order.
+std::vector<Detection> WithNeighbors(const std::vector<Detection>& windows,
+                                     double score_threshold, int min_neighbors);
 
 // Greedy non-maximum suppression: sorts by score and drops boxes whose IoU with a kept one
 // exceeds iou; at most max_count boxes.

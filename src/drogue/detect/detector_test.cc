@@ -1,5 +1,8 @@
 #include "drogue/detect/detector.h"
 
+#include <map>
+#include <tuple>
+
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -38,7 +41,8 @@ TEST(Detector, FindsTheDrogueInHeldOutRenders) {
 
 TEST(Detector, ReportsNothingOnHeldOutPhotographsWithoutADrogue) {
   constexpr int kMaxFalsePositives = 0;
-  for (const char* name : {"aero3.jpg", "pca_test1.jpg"}) {
+  // ml.png: a robot's ring-shaped eye that one window alone scores above the threshold.
+  for (const char* name : {"aero3.jpg", "pca_test1.jpg", "ml.png"}) {
     const std::string path = std::string(DROGUE_OPENCV_SAMPLES_DIR) + "/" + name;
     const cv::Mat photo = cv::imread(path, cv::IMREAD_GRAYSCALE);
     ASSERT_FALSE(photo.empty()) << path << " missing (package opencv-doc)";
@@ -91,37 +95,58 @@ std::vector<cv::Mat> ReferenceChannels(const cv::Mat& gray8) {
 }
 
 TEST(ScanImage, FindsTheWindowsAndScoresOfAStraightforwardScan) {
-  constexpr double kMinIou = 0.9;         // of a window with the reference's
   constexpr double kScoreTolerance = 1e-3;  // float round-off of other summation orders
   const DetectorScene scene = RenderDetectorScene({}, true, true, kHeldOutSeed, 0);
   ASSERT_TRUE(scene.box_full_px);
   const BoostedModel model = ReadBoostedModel(DefaultDetectorModelPath());
   DetectorOptions options;
   options.score_threshold = 0;  // many windows, not only the drogue's
+  ASSERT_EQ(options.stride_px, 2);
   const cv::Mat gray = ReduceImage(scene.left_gray_full, options.resize_scale);
 
-  std::vector<Detection> reference;
+  // Every window at a 1 px step, keyed by its box; then those the scan must return: the
+  // stride's windows, and (refine) every window 1 px from one of them of score >= 0.
+  using Key = std::tuple<double, double, double>;
+  std::map<Key, float> reference, expected;
   for (const ScanLevel& level : MakeScanPyramid(options, gray)) {
     const std::vector<cv::Mat> channels = ReferenceChannels(level.image);
-    for (int y0 = 0; y0 + kWindowPx <= level.image.rows; y0 += options.stride_px) {
-      for (int x0 = 0; x0 + kWindowPx <= level.image.cols; x0 += options.stride_px) {
+    std::map<std::pair<int, int>, float> scores;
+    for (int y0 = 0; y0 + kWindowPx <= level.image.rows; ++y0) {
+      for (int x0 = 0; x0 + kWindowPx <= level.image.cols; ++x0) {
         const auto feature = [&](int f) {
           const int c = f / (kCells * kCells), i = f / kCells % kCells, j = f % kCells;
           return channels[c].at<float>(y0 + i * kCellPx, x0 + j * kCellPx);
         };
         float score = 0;
-        if (!model.Score(feature, &score) || score < options.score_threshold) continue;
-        reference.push_back(
-            {{x0 * level.fx, y0 * level.fy, kObjectPx * level.fx, kObjectPx * level.fy}, score});
+        if (model.Score(feature, &score) && score >= options.score_threshold) {
+          scores[{x0, y0}] = score;
+        }
+      }
+    }
+    const auto key = [&](int x0, int y0) { return Key{x0 * level.fx, y0 * level.fy, kObjectPx * level.fx}; };
+    for (const auto& [at, score] : scores) {
+      if (at.first % 2 != 0 || at.second % 2 != 0) continue;
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dx = -1; dx <= 1; ++dx) {
+          const auto near = scores.find({at.first + dx, at.second + dy});
+          if (near != scores.end()) expected[key(near->first.first, near->first.second)] = near->second;
+        }
       }
     }
   }
   const std::vector<Detection> fast = ScanImage(model, options, gray);
-  ASSERT_EQ(fast.size(), reference.size());
-  ASSERT_GT(fast.size(), 10u);
-  for (size_t k = 0; k < fast.size(); ++k) {  // both in scan order
-    EXPECT_GE(IntersectionOverUnion(fast[k].box_full_px, reference[k].box_full_px), kMinIou);
-    EXPECT_NEAR(fast[k].score, reference[k].score, kScoreTolerance) << k;
+  ASSERT_GT(expected.size(), 10u);
+  ASSERT_EQ(fast.size(), expected.size());
+  for (const Detection& d : fast) {
+    const auto it = expected.find({d.box_full_px.x, d.box_full_px.y, d.box_full_px.width});
+    ASSERT_NE(it, expected.end()) << d.box_full_px;
+    EXPECT_NEAR(d.score, it->second, kScoreTolerance) << d.box_full_px;
+  }
+  options.refine = false;  // the stride's windows alone
+  const std::vector<Detection> coarse = ScanImage(model, options, gray);
+  EXPECT_LT(coarse.size(), fast.size());
+  for (const Detection& d : coarse) {
+    EXPECT_EQ(expected.count({d.box_full_px.x, d.box_full_px.y, d.box_full_px.width}), 1u);
   }
   // The best of them is the drogue (the reduced image's box is the full one / resize_scale).
   const Detection best = SuppressNonMaxima(fast, options.nms_iou, 1)[0];
@@ -130,6 +155,22 @@ TEST(ScanImage, FindsTheWindowsAndScoresOfAStraightforwardScan) {
   EXPECT_GE(IntersectionOverUnion(best.box_full_px,
                                   {truth.x / s, truth.y / s, truth.width / s, truth.height / s}),
             0.5);
+}
+
+TEST(WithNeighbors, KeepsTheWindowsOthersOverlap) {
+  // Three windows of a cluster (IoU > 0.5 with each other), one alone, one of a negative score.
+  const std::vector<Detection> windows = {{{0, 0, 100, 100}, 30},
+                                          {{5, 0, 100, 100}, 25},
+                                          {{0, 5, 100, 100}, 10},
+                                          {{400, 400, 100, 100}, 40},
+                                          {{405, 400, 100, 100}, -1}};
+  const std::vector<Detection> two = WithNeighbors(windows, 20, 2);
+  ASSERT_EQ(two.size(), 2u);  // the cluster's windows above 20, in order
+  EXPECT_EQ(two[0].score, 30);
+  EXPECT_EQ(two[1].score, 25);
+  EXPECT_EQ(WithNeighbors(windows, 20, 3).size(), 0u);
+  EXPECT_EQ(WithNeighbors(windows, 0, 2).size(), 3u);  // the lone 40 has only a score < 0
+  EXPECT_EQ(WithNeighbors(windows, 20, 0).size(), 3u);  // none asked for
 }
 
 TEST(ResizeArea, IsCvResizeInterAreaBitForBit) {

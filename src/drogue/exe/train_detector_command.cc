@@ -38,6 +38,7 @@ struct TrainDetectorArgs {
   DetectorEvaluationOptions evaluation;
   int tracking_frames = 20;
   std::vector<double> thresholds = {10, 20, 30};
+  int min_neighbors = DetectorOptions{}.min_neighbors;
 };
 
 // Times DrogueTracker::Update on the first frames of the `sequence` scenario, fed the true
@@ -93,6 +94,7 @@ void Run(const TrainDetectorArgs& args) {
   if (!args.no_evaluate) {
     DetectorOptions detector_options;
     detector_options.model_path = model_path;
+    detector_options.min_neighbors = args.min_neighbors;
     const double default_threshold = detector_options.score_threshold;
     std::vector<double> thresholds = args.thresholds;
     thresholds.push_back(default_threshold);
@@ -157,6 +159,7 @@ void Run(const TrainDetectorArgs& args) {
         {"model", model_path.empty() ? DefaultDetectorModelPath() : model_path},
         {"seed", args.evaluation.seed},
         {"min_iou", args.evaluation.min_iou},
+        {"min_neighbors", args.min_neighbors},
         {"metrics", metrics},
         {"suites", suites},
         {"false_positives_at_default_threshold", photo_false_positives},
@@ -246,6 +249,10 @@ void AddTrainDetectorCommand(CLI::App& app) {
                   "Score thresholds to report besides the detector's default")
       ->delimiter(',')
       ->check(NumberIn(-1e9, 1e9))
+      ->capture_default_str();
+  cmd->add_option("--min-neighbors", args->min_neighbors,
+                  "Neighbouring windows a detection needs in the evaluation (0 = none)")
+      ->check(IntegerIn(0, 1000))
       ->capture_default_str();
   cmd->add_option("--tracking-frames", args->tracking_frames,
                   "Frames of the 'sequence' scenario for the tracking time (0 = skip)")

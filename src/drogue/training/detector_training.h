@@ -86,8 +86,13 @@ struct DetectorTrainingOptions {
   int bootstrap_rounds = 3;           // hard-negative mining rounds, count
   int hard_negatives_per_round = 6000;   // most hard negatives added per round, count
   BoostTrainingOptions boost{400};    // 400 trees (of depth 2)
-  DetectorOptions scan;               // the scan of hard-negative mining (its model_path
-                                      // and score_threshold are not used)
+  // The scan of hard-negative mining (its model_path, score_threshold and min_neighbors are
+  // not used), without the refinement: the committed model was mined at the stride alone.
+  DetectorOptions scan = [] {
+    DetectorOptions coarse;
+    coarse.refine = false;
+    return coarse;
+  }();
   double mining_threshold = 0;        // false detections scoring above are hard negatives
 
   void Check() const;
