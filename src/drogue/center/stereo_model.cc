@@ -362,6 +362,16 @@ std::optional<CircleFit3d> FitOutlineCircle(const StereoModelOptions& options,
       FitOutlineEllipse(options.hole, roi.right, right_origin, roi.left.size(), near_left);
   if (!fits_near(right, left.ellipse))
     right = FitOutlineEllipse(options.hole, roi.right, right_origin, roi.left.size());
+  // The right's own outline can be another circle of the drogue that the left has too (a
+  // band's edge where the left took the outer edge, faint or cut by the ROI): the left
+  // near it then.
+  if (fits_its_edges(right) && !fits_near(right, left.ellipse)) {
+    EllipseFitResult near_right = right.ellipse;
+    near_right.center_px.x -= right_center_x - left_roi_center.x;
+    const ImageEllipse other =
+        FitOutlineEllipse(options.hole, roi.left, left_roi_center, roi.left.size(), near_right);
+    if (fits_near(other, right.ellipse)) left = other;
+  }
   if (!fits_near(right, left.ellipse)) return std::nullopt;
   const CircleFit3d circle =
       FitStereoCircle(options, input.rect, roi, left, right, hole_center_rect_mm);

@@ -20,7 +20,8 @@
 //    (hole_finding.h's SharperFlankEdges), which gives the center, sigma and normal.
 // The drogue's outline (hole_finding.h; searched near the predicted outline box of
 // CenterInput when there is one, its right-image rays from the left ROI center shifted by a
-// ZNCC match of the whole reduced ROI) gets the same 3D circle fit, held coaxial
+// ZNCC match of the whole reduced ROI; where the right finds another circle of the drogue,
+// the left is searched again near it) gets the same 3D circle fit, held coaxial
 // with the hole's circle (the coupling sits on the rim's axis): its center on the line
 // through the hole's center along its normal. The axis is that normal, fixed by the parallax
 // between the rim and the coupling as well as by the rim's shape (a free rim circle's normal

@@ -252,6 +252,25 @@ void ExpectRealisticFrameWithinTolerance(int frame, const cv::Rect2d& detector_b
   ExpectCenterWithin(f, kRealisticTolerancePx);
 }
 
+TEST(StereoModelCenter, TakesTheAxisFromTheCircleBothImagesShow) {
+  // Frame 21 of the `hard` scenario (seed 1), in the ROI of a detector box (drogue track):
+  // the left ROI holds the canopy's faint outer edge, the right one only a dark band's edge
+  // inside it. The left is searched again near the right's circle, and the axis comes from
+  // that coaxial circle instead of the hole's normal (1.2 degrees off here).
+  constexpr double kAxisToleranceDeg = 0.3;  // issue 12's axis line
+  Frame f;
+  const Scenario scenario = MakeNamedScenario("hard", 1);
+  f.rig = scenario.rig;
+  f.rect = ComputeRectification(f.rig);
+  f.stereo = RenderScenarioFrame(scenario, 21);
+  BuildRoi(f, cv::Rect2d(1304.2, 216.2, 359.2, 359.3));
+  ASSERT_TRUE(f.roi.success) << f.roi.message;
+  const CenterResult r = StereoModelCenterEstimator(StereoModelOptions{}).Estimate(f.Input());
+  ASSERT_TRUE(r.success) << r.message;
+  ASSERT_TRUE(r.axis_in_left && r.outline_box_px);
+  EXPECT_LT(AngleDeg(*r.axis_in_left, f.stereo.ground_truth->axis_in_left), kAxisToleranceDeg);
+}
+
 TEST(StereoModelCenter, RecoversTheCouplingOfALitBoreBesideADarkSpot) {
   // Frame 8 of the `realistic` scenario (seed 1): the sun lights the lower part of the bore,
   // and by their first edges a small dark spot on the canopy scores above the hole, fails
