@@ -27,7 +27,7 @@ class BoostedDetector : public Detector {
                "Detect: the image must be a non-empty 8-bit gray image");
     DetectionResult result;
     const cv::Mat reduced = ReduceImage(left_gray_full, options_.resize_scale);
-    DetectorOptions scan = options_;  // down to the neighbours' score
+    DetectorOptions scan = options_;  // down to score 0, for the neighbours
     scan.score_threshold = std::min(options_.score_threshold, 0.0);
     std::vector<Detection> windows =
         WithNeighbors(ScanImage(model_, scan, reduced, &result.windows_scanned),
@@ -107,9 +107,9 @@ std::vector<ScanLevel> MakeScanPyramid(const DetectorOptions& options, const cv:
 
 namespace {
 
-// Scores windows of one pyramid level whose channels are `channels`, computed on the level's
-// sub-image at `origin` (level px); `add` gets each window's upper-left corner (level px) and
-// score when the cascade does not reject it.
+// The boosted score of a window of one pyramid level, given by its upper-left corner (level
+// px), from the channels of the level's sub-image whose corner is `origin` (level px, a
+// multiple of grid_px); false when the soft cascade rejects the window.
 class WindowScorer {
  public:
   WindowScorer(const BoostedModel& model, const cv::Mat& sub_image, cv::Point origin, int grid_px)
