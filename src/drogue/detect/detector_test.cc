@@ -107,7 +107,7 @@ TEST(ScanImage, FindsTheWindowsAndScoresOfAStraightforwardScan) {
   // Every window at a 1 px step, keyed by its box; then those the scan must return: the
   // stride's windows, and (refine) every window 1 px from one of them of score >= 0.
   using Key = std::tuple<double, double, double>;
-  std::map<Key, float> reference, expected;
+  std::map<Key, float> expected;
   for (const ScanLevel& level : MakeScanPyramid(options, gray)) {
     const std::vector<cv::Mat> channels = ReferenceChannels(level.image);
     std::map<std::pair<int, int>, float> scores;
@@ -123,13 +123,16 @@ TEST(ScanImage, FindsTheWindowsAndScoresOfAStraightforwardScan) {
         }
       }
     }
-    const auto key = [&](int x0, int y0) { return Key{x0 * level.fx, y0 * level.fy, kObjectPx * level.fx}; };
+    const auto key = [&](int x0, int y0) {
+      return Key{x0 * level.fx, y0 * level.fy, kObjectPx * level.fx};
+    };
     for (const auto& [at, score] : scores) {
       if (at.first % 2 != 0 || at.second % 2 != 0) continue;
       for (int dy = -1; dy <= 1; ++dy) {
         for (int dx = -1; dx <= 1; ++dx) {
           const auto near = scores.find({at.first + dx, at.second + dy});
-          if (near != scores.end()) expected[key(near->first.first, near->first.second)] = near->second;
+          if (near == scores.end()) continue;
+          expected[key(near->first.first, near->first.second)] = near->second;
         }
       }
     }
