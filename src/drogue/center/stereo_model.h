@@ -33,8 +33,8 @@
 // hole circle's normal only if that normal's predicted 1-sigma error (its covariance, for
 // correlated edge points as circle_fit_3d.h estimates them) is at most
 // max_hole_axis_sigma_deg (a small hole's normal is poorly fixed by perspective, and its
-// actual error exceeds the predicted sigma) and its edges are not blurred along one direction more than others (motion blur,
-// max_hole_axis_blur_anisotropy); otherwise none.
+// actual error exceeds the predicted sigma) and its edges are not blurred along one
+// direction more than others (motion blur, max_hole_axis_blur_anisotropy); otherwise none.
 // Frames the model does not explain (no dark blob, too few edge points, large residuals,
 // left and right disagreeing) come out lost, not as a wrong center.
 #pragma once

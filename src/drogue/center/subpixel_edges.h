@@ -41,7 +41,6 @@ std::vector<double> GradientAlongLine(const LineProfile& profile, double smoothi
 std::optional<std::pair<double, double>> HalfMaximumCrossings(const std::vector<double>& gradient,
                                                                int peak);
 
-
 enum class EdgePolarity {
   kAny,
   kDarkToBright,  // gray level rises along the line (positive gradient)
